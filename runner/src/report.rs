@@ -778,6 +778,162 @@ mod tests {
         assert_eq!(sig(0.0), "0");
     }
 
+    fn metrics() -> Metrics {
+        let trace = sim::simulate(&sim::SimConfig {
+            duration: 0.01,
+            ..sim::SimConfig::new(
+                Scenario::FaultFree,
+                ControllerKind::Nominal,
+                ftc::Gains::bundled(),
+            )
+        })
+        .unwrap();
+        sim::compute_metrics(
+            &trace,
+            &octorotor::PlantParams::default(),
+            &ftc::Gains::bundled().envelope,
+            None,
+        )
+    }
+
+    fn run(name: &str, edit: impl FnOnce(&mut RunSummary)) -> RunSummary {
+        let mut r = RunSummary {
+            controller: ControllerChoice::from_name(name).unwrap(),
+            metrics: metrics(),
+            rho_bar_at_onset: 0.0,
+            rho_bar_max: 0.0,
+            rho_rise: 0.0,
+            rho_rise_outside: 0.0,
+            delta_outside: 0.0,
+            delta_max: 0.0,
+            true_fault_max: [0.0; 8],
+        };
+        r.metrics.rms_filtered_after_fault = sim::metrics::InnerAxes {
+            z: 1e-3,
+            phi: 1e-4,
+            theta: 1e-4,
+            psi: 1e-4,
+        };
+        edit(&mut r);
+        r
+    }
+
+    fn scenario(s: Scenario, runs: Vec<RunSummary>) -> ScenarioResult {
+        ScenarioResult {
+            scenario: s,
+            authority: 0.363,
+            fault_time: Some(5.0),
+            runs,
+        }
+    }
+
+    fn verdict_of(results: &[ScenarioResult], id: &str) -> Verdict {
+        claims(results, 0.1)
+            .into_iter()
+            .find(|c| c.id == id)
+            .unwrap()
+            .verdict
+    }
+
+    #[test]
+    fn beating_ftc2_under_simultaneous_faults_needs_both_axes_lower_by_the_margin() {
+        let with = |pz: f64, pphi: f64| {
+            vec![scenario(
+                Scenario::ActuatorSensor,
+                vec![
+                    run("proposed", |r| {
+                        r.metrics.rms_after_fault.z = pz;
+                        r.metrics.rms_after_fault.phi = pphi;
+                    }),
+                    run("ftc2", |r| {
+                        r.metrics.rms_after_fault.z = 0.03;
+                        r.metrics.rms_after_fault.phi = 0.004;
+                    }),
+                ],
+            )]
+        };
+        assert_eq!(verdict_of(&with(0.02, 0.003), "C4"), Verdict::Supported);
+        assert_eq!(
+            verdict_of(&with(0.0295, 0.003), "C4"),
+            Verdict::NotSupported
+        );
+        assert_eq!(verdict_of(&with(0.02, 0.0041), "C4"), Verdict::NotSupported);
+        assert_eq!(verdict_of(&[], "C4"), Verdict::NotTested);
+    }
+
+    #[test]
+    fn estimates_track_when_every_faulty_channel_is_within_ten_percent() {
+        let with = |error: f64| {
+            vec![scenario(
+                Scenario::ActuatorSensor,
+                vec![run("proposed", |r| {
+                    r.true_fault_max[1] = 0.1; // f_a on τφ
+                    r.true_fault_max[5] = 0.25; // f_s on φ
+                    r.metrics.fault_estimate_rms.fa_tau_phi = error;
+                    r.metrics.fault_estimate_rms.fs_phi = 0.001;
+                    r.metrics.fault_estimate_rms.fa_uz = 5.0; // no fault there: not judged
+                })],
+            )]
+        };
+        assert_eq!(verdict_of(&with(0.009), "C3"), Verdict::Supported);
+        assert_eq!(verdict_of(&with(0.011), "C3"), Verdict::NotSupported);
+    }
+
+    #[test]
+    fn the_adaptive_gain_claim_needs_a_rise_outside_the_dead_zone() {
+        let with = |rise: f64, outside: f64| {
+            vec![scenario(
+                Scenario::Actuator,
+                vec![run("proposed", |r| {
+                    r.rho_rise = rise;
+                    r.rho_rise_outside = outside;
+                })],
+            )]
+        };
+        assert_eq!(verdict_of(&with(2.0, 2.0), "C5"), Verdict::Supported);
+        assert_eq!(verdict_of(&with(0.0, 0.0), "C5"), Verdict::NotSupported);
+        assert_eq!(verdict_of(&with(2.0, 1.0), "C5"), Verdict::NotSupported);
+    }
+
+    #[test]
+    fn several_times_lower_means_three_times_on_z_and_phi_against_both() {
+        let with = |ftc1_phi: f64| {
+            vec![scenario(
+                Scenario::ActuatorSensor,
+                vec![
+                    run("proposed", |r| {
+                        r.metrics.rms_after_fault.z = 0.03;
+                        r.metrics.rms_after_fault.phi = 0.004;
+                    }),
+                    run("ftc1", |r| {
+                        r.metrics.rms_after_fault.z = 0.3;
+                        r.metrics.rms_after_fault.phi = ftc1_phi;
+                    }),
+                    run("nominal", |r| {
+                        r.metrics.rms_after_fault.z = 0.2;
+                        r.metrics.rms_after_fault.phi = 0.25;
+                    }),
+                ],
+            )]
+        };
+        assert_eq!(verdict_of(&with(0.25), "C6"), Verdict::Supported);
+        assert_eq!(verdict_of(&with(0.011), "C6"), Verdict::NotSupported);
+    }
+
+    #[test]
+    fn the_ranking_puts_unstable_controllers_last_and_the_best_first() {
+        let r = scenario(
+            Scenario::Actuator,
+            vec![
+                run("nominal", |r| r.metrics.rms_filtered_after_fault.z *= 10.0),
+                run("ftc1", |r| r.metrics.stable = false),
+                run("ftc2", |_| {}),
+            ],
+        );
+        let order: Vec<&str> = ranking(&r).iter().map(|(c, _, _)| c.name()).collect();
+        assert_eq!(order, ["ftc2", "nominal", "ftc1"]);
+    }
+
     #[test]
     fn beating_needs_the_margin() {
         assert!(beats(0.9, 1.0));
