@@ -125,3 +125,29 @@ def native(tmp_path_factory):
 def cargo():
     """cargo(*args, capture=False): run cargo in the workspace (check=True)."""
     return _cargo
+
+
+@pytest.fixture(scope="session")
+def octoftc_ssp(octorotor_fmu_paths) -> pathlib.Path:
+    """target/fmu/octoftc.ssp, written by `cargo xtask fmus` beside the FMUs."""
+    path = octorotor_fmu_paths["plant"].parent / "octoftc.ssp"
+    if not path.is_file():
+        _cargo("xtask", "fmus")
+    return path
+
+
+@pytest.fixture(scope="session")
+def octoftc(octorotor_fmu_paths, tmp_path_factory):
+    """octoftc(*args) -> CompletedProcess: the runner binary (`cargo build -p octoftc`, a
+    no-op after `cargo test`), run with the packaged FMUs."""
+    _cargo("build", "--quiet", "-p", "octoftc")
+    binary = _target_dir() / "debug" / "octoftc"
+    env = dict(os.environ)
+    env["OCTOROTOR_PLANT_FMU"] = str(octorotor_fmu_paths["plant"])
+    env["OCTOROTOR_FTC_FMU"] = str(octorotor_fmu_paths["ftc"])
+
+    def run(*args):
+        return subprocess.run([str(binary), *args], env=env, check=True, text=True,
+                              capture_output=True)
+
+    return run

@@ -1,6 +1,7 @@
 //! `cargo xtask fmus [--update-model-descriptions]`: builds the two FMU crates as release
 //! cdylibs and packages them as `target/fmu/octorotor_plant.fmu` and
-//! `target/fmu/octorotor_ftc.fmu` with `fmi2::package`.
+//! `target/fmu/octorotor_ftc.fmu` with `fmi2::package`, then writes the SSP of the closed
+//! loop, `target/fmu/octoftc.ssp` (`ssp.rs`).
 //!
 //! The modelDescription.xml of each archive is read out of the built binary itself
 //! (`fmi2rs_get_text`, docs/fmi.md). It must equal the committed copy under
@@ -114,5 +115,11 @@ pub fn run(root: &Path, update_model_descriptions: bool) -> Result<Vec<PathBuf>>
         println!("wrote {} (GUID {})", out.display(), texts.guid);
         written.push(out);
     }
+    let ssp = out_dir.join("octoftc.ssp");
+    crate::ssp::write(&written[0], &written[1], &ssp)?;
+    println!(
+        "wrote {} (both FMUs, their connections, a parameter set per scenario)",
+        ssp.display()
+    );
     Ok(written)
 }

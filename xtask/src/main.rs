@@ -6,7 +6,8 @@
 //! - `gains`: regenerates the committed default gains file (or, with `--plant`/`--out`, another
 //!   plant's) with `synth design`, run as a subprocess: xtask must not depend on `lmi`/`synth`,
 //!   whose BLAS it installs;
-//! - `fmus`: builds and packages the plant and controller FMUs into `target/fmu/`;
+//! - `fmus`: builds and packages the plant and controller FMUs into `target/fmu/`, with the SSP
+//!   file of their closed loop (`octoftc.ssp`);
 //! - `native`: writes one native closed-loop run as CSV under the FMU variable names.
 
 mod fmus;
@@ -14,6 +15,7 @@ mod native;
 mod paper;
 mod process;
 mod setup;
+mod ssp;
 mod suite;
 
 use anyhow::{Result, bail};
