@@ -1,7 +1,8 @@
 //! `cargo xtask <command>`: the project's automation, in Rust so it runs wherever cargo does.
 //!
-//! - `paper`: the paper's three scenarios × every controller, a table on stdout and
-//!   `out/paper/metrics.csv`;
+//! - `paper`: builds the FMUs and the runner, then `octoftc paper --out out/paper`: the paper's
+//!   three scenarios × every controller through the FMUs, with the metrics, the report and the
+//!   figures;
 //! - `test`: installs what a fresh machine lacks, then runs every check and test suite;
 //! - `gains`: regenerates the committed default gains file (or, with `--plant`/`--out`, another
 //!   plant's) with `synth design`, run as a subprocess: xtask must not depend on `lmi`/`synth`,
@@ -59,13 +60,13 @@ fn run() -> Result<()> {
         Some("paper") => {
             let out = match args.get(1).map(String::as_str) {
                 None => root.join("out/paper"),
-                Some("--out") => PathBuf::from(
+                Some("--out") => caller_dir.join(
                     args.get(2)
                         .ok_or_else(|| anyhow::anyhow!("--out needs a directory"))?,
                 ),
                 Some(other) => bail!("unknown argument `{other}`\n{USAGE}"),
             };
-            paper::run(&out)
+            paper::run(&root, &out)
         }
         Some("test") => suite::run(&root),
         Some("gains") => {

@@ -12,8 +12,15 @@ use crate::setup;
 /// logger); binutils gives the `readelf` the FMU dependency tests use; libopenblas-dev (found with
 /// pkg-config) is the BLAS/LAPACK that Clarabel's SDP solver in `lmi` links — only `lmi` and
 /// `synth` link it, never the FMUs. xtask itself must not depend on `lmi`: it installs these
-/// packages before anything that needs them is compiled.
-pub const DEBIAN_PACKAGES: &[&str] = &["pkg-config", "gcc", "binutils", "libopenblas-dev"];
+/// packages before anything that needs them is compiled. fonts-dejavu-core is the TrueType
+/// font octoftc's figures are drawn with (plotters through ab_glyph, no fontconfig).
+pub const DEBIAN_PACKAGES: &[&str] = &[
+    "pkg-config",
+    "gcc",
+    "binutils",
+    "libopenblas-dev",
+    "fonts-dejavu-core",
+];
 
 struct Stage {
     name: &'static str,
