@@ -463,6 +463,9 @@ impl<M: CoSimModel> Instance<M> {
 
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         self.check_all(vrs, VarType::Real)?;
+        if self.model.get_reals(vrs, out)? {
+            return Ok(fmi2Status::OK);
+        }
         for (o, &vr) in out.iter_mut().zip(vrs) {
             // Every vr was just checked: a Real of this table.
             let i = self.index.get(vr).expect("checked by check_all");

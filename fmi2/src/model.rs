@@ -187,6 +187,15 @@ pub trait CoSimModel: Sized + Send + 'static {
 
     fn get_real(&self, vr: u32) -> Result<f64, ModelError>;
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError>;
+    /// `fmi2GetReal` of many values at once, when the model can answer them all faster than
+    /// one [`get_real`](Self::get_real) call each (its outputs, read by a master every step).
+    /// The layer has already checked that every `vrs[i]` is a Real of the table. Return
+    /// `Ok(false)` (the default) to have the layer read each value through `get_real` instead —
+    /// also when only some of them are the model's to answer (the independent variable, a
+    /// parameter): whatever was written to `out` is then overwritten.
+    fn get_reals(&self, _vrs: &[u32], _out: &mut [f64]) -> Result<bool, ModelError> {
+        Ok(false)
+    }
     /// Check a value before any variable of an `fmi2SetReal` call is written (the layer calls
     /// this for every element first, so a rejected array leaves the model untouched).
     fn validate_real(&self, _vr: u32, _value: f64) -> Result<(), ModelError> {

@@ -276,6 +276,21 @@ impl CoSimModel for ControllerFmu {
         value.ok_or_else(|| ModelError::unknown_vr(vr))
     }
 
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<bool, ModelError> {
+        let Some(c) = &self.controller else {
+            return Ok(false);
+        };
+        let outputs = c.outputs();
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            match output(outputs, vr) {
+                Some(x) => *o = x,
+                // An input, a parameter or the time: the layer reads value by value.
+                None => return Ok(false),
+            }
+        }
+        Ok(true)
+    }
+
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
         if self.store.set_real(vr, value) {
             Ok(())

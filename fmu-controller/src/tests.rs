@@ -446,3 +446,23 @@ fn the_fast_finite_check_sees_a_non_finite_value_in_every_output() {
         }
     }
 }
+
+#[test]
+fn the_bulk_read_gives_what_reading_each_value_gives() {
+    let mut fmu = initialised(ControllerKind::Proposed);
+    fmu.do_step(0.0, 1e-3, &mut Log::silent()).unwrap();
+    let outputs: Vec<u32> = fmu_names::names(&fmu_names::CONTROLLER_OUTPUTS)
+        .iter()
+        .map(|n| variable(n).vr)
+        .collect();
+    let mut bulk = vec![0.0; outputs.len()];
+    assert!(fmu.get_reals(&outputs, &mut bulk).unwrap());
+    let each: Vec<f64> = outputs
+        .iter()
+        .map(|&vr| fmu.get_real(vr).unwrap())
+        .collect();
+    assert_bits_equal(&bulk, &each, "outputs");
+    let mixed = [outputs[0], variable("y[1]").vr];
+    assert!(!fmu.get_reals(&mixed, &mut [0.0; 2]).unwrap());
+    assert!(!fresh().get_reals(&outputs, &mut bulk).unwrap());
+}

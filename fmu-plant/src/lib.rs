@@ -196,6 +196,20 @@ impl CoSimModel for PlantFmu {
         value.ok_or_else(|| ModelError::unknown_vr(vr))
     }
 
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<bool, ModelError> {
+        if self.plant.is_none() {
+            return Ok(false);
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            match output(&self.outputs, vr) {
+                Some(x) => *o = x,
+                // A parameter or the time: the layer reads value by value.
+                None => return Ok(false),
+            }
+        }
+        Ok(true)
+    }
+
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
         if self.store.set_real(vr, value) {
             Ok(())

@@ -227,8 +227,14 @@ impl ClosedLoopFmus {
 
     /// One complete run as a `sim::Trace` (what `sim::simulate` returns for the native loop).
     pub fn run(&self, spec: &RunSpec) -> Result<Trace> {
+        self.run_reusing(spec, Vec::new())
+    }
+
+    /// [`run`](Self::run) recording into `samples` (cleared first): a sweep hands each run the
+    /// previous run's buffer, so 25 000 samples are not allocated and faulted in per run.
+    pub fn run_reusing(&self, spec: &RunSpec, mut samples: Vec<Sample>) -> Result<Trace> {
         let mut session = self.session(spec)?;
-        let mut samples = Vec::with_capacity(session.steps);
+        samples.clear();
         let termination = session.run_into(&mut samples)?;
         Ok(Trace {
             step: spec.step,

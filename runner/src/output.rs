@@ -5,7 +5,6 @@
 //! only when everything succeeded, so a failure (bad input, a crash, Ctrl-C) never leaves a
 //! half-written output directory.
 
-use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -111,28 +110,45 @@ pub fn trace_columns() -> Vec<String> {
     columns
 }
 
-/// Writes a trace as CSV; numbers in Rust's shortest round-trip form (the run's exact values).
+/// Appends a number in its shortest round-trip form (ryu: the same digits as Rust's `{:?}`,
+/// several times faster; the trace CSV holds 2.4 million numbers).
+fn push_number(line: &mut String, buffer: &mut ryu::Buffer, v: f64) {
+    line.push_str(buffer.format(v));
+}
+
+/// Writes a trace as CSV; numbers in shortest round-trip form (the run's exact values). Rows
+/// are formatted in parallel chunks and written in order.
 pub fn write_trace_csv(path: &Path, trace: &Trace) -> Result<()> {
+    use rayon::prelude::*;
     let file =
         std::fs::File::create(path).with_context(|| format!("writing {}", path.display()))?;
     let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
     let columns = trace_columns();
     writeln!(out, "{}", columns.join(","))?;
-    let mut values = Vec::with_capacity(columns.len());
-    let mut line = String::with_capacity(columns.len() * 24);
-    for sample in &trace.samples {
-        values.clear();
-        sim::fmu_names::sample_values(sample, &mut values);
-        values.extend(sample.reference.iter());
-        line.clear();
-        for (i, v) in values.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
+    let chunks: Vec<String> = trace
+        .samples
+        .par_chunks(2048)
+        .map(|chunk| {
+            let mut values = Vec::with_capacity(columns.len());
+            let mut text = String::with_capacity(chunk.len() * columns.len() * 20);
+            let mut buffer = ryu::Buffer::new();
+            for sample in chunk {
+                values.clear();
+                sim::fmu_names::sample_values(sample, &mut values);
+                values.extend(sample.reference.iter());
+                for (i, v) in values.iter().enumerate() {
+                    if i > 0 {
+                        text.push(',');
+                    }
+                    push_number(&mut text, &mut buffer, *v);
+                }
+                text.push('\n');
             }
-            write!(line, "{v:?}").expect("write to a string");
-        }
-        line.push('\n');
-        out.write_all(line.as_bytes())?;
+            text
+        })
+        .collect();
+    for chunk in &chunks {
+        out.write_all(chunk.as_bytes())?;
     }
     out.flush()
         .with_context(|| format!("writing {}", path.display()))?;
@@ -176,3 +192,41 @@ pub struct RunInfo {
 /// The master's description, for run records.
 pub const MASTER: &str =
     "octoftc: FMI 2.0 CS through the C ABI, fixed step, Gauss-Seidel (SPEC §9), t_k = k h";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_read_back_bit_for_bit() {
+        let mut buffer = ryu::Buffer::new();
+        for v in [
+            0.0,
+            -0.0,
+            0.1,
+            1e-7,
+            1e16,
+            123456.789,
+            -2.5e-300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ] {
+            let mut s = String::new();
+            push_number(&mut s, &mut buffer, v);
+            assert_eq!(
+                s.parse::<f64>().unwrap().to_bits(),
+                v.to_bits(),
+                "{v:?} → {s}"
+            );
+        }
+        for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut s = String::new();
+            push_number(&mut s, &mut buffer, v);
+            let back: f64 = s.parse().unwrap();
+            assert!(
+                back.is_nan() == v.is_nan() && (v.is_nan() || back == v),
+                "{s}"
+            );
+        }
+    }
+}

@@ -370,23 +370,26 @@ pub fn execute(
     );
     let rows: Result<Vec<String>> = runs
         .par_iter()
-        .map(|&i| {
+        .map_init(Vec::new, |buffer, &i| {
             let point = sweep.point(i);
             let spec = sweep.spec(&point);
-            let trace = fmus.run(&spec).with_context(|| {
-                let values: Vec<String> = sweep
-                    .params
-                    .iter()
-                    .zip(&point.values)
-                    .map(|(p, v)| format!("{} = {v}", p.name))
-                    .collect();
-                format!("run {i} ({})", values.join(", "))
-            })?;
+            let trace = fmus
+                .run_reusing(&spec, std::mem::take(buffer))
+                .with_context(|| {
+                    let values: Vec<String> = sweep
+                        .params
+                        .iter()
+                        .zip(&point.values)
+                        .map(|(p, v)| format!("{} = {v}", p.name))
+                        .collect();
+                    format!("run {i} ({})", values.join(", "))
+                })?;
             let metrics = score(&trace, &spec, gains);
             let end_time = match &trace.termination {
                 sim::Termination::Completed => spec.steps() as f64 * spec.step,
                 sim::Termination::NonFinite { t, .. } => *t,
             };
+            *buffer = trace.samples;
             bar.inc(1);
             Ok(sweep.row(&point, &metrics, end_time))
         })
