@@ -202,6 +202,17 @@ pub fn settable(v: &Variable, st: MachineState) -> Result<(), String> {
         return why("the independent variable is set by the FMU");
     }
     let input = v.causality == Causality::Input;
+    // An input in a state that accepts inputs: the per-step case, answered first.
+    if input
+        && matches!(
+            st,
+            MachineState::Instantiated
+                | MachineState::InitializationMode
+                | MachineState::StepComplete
+        )
+    {
+        return Ok(());
+    }
     let init = v.effective_initial();
     match st {
         MachineState::Instantiated => {
@@ -231,16 +242,23 @@ pub fn settable(v: &Variable, st: MachineState) -> Result<(), String> {
     }
 }
 
+#[inline]
 fn check_bounds(v: &Variable, x: f64) -> Result<(), Fail> {
     if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
-        return Err(Fail::Arg(format!(
-            "value {x} for \"{}\" is outside [{}, {}]",
-            v.name,
-            v.min.map_or("-inf".into(), |m| m.to_string()),
-            v.max.map_or("+inf".into(), |m| m.to_string())
-        )));
+        return Err(out_of_bounds(v, x));
     }
     Ok(())
+}
+
+#[cold]
+#[inline(never)]
+fn out_of_bounds(v: &Variable, x: f64) -> Fail {
+    Fail::Arg(format!(
+        "value {x} for \"{}\" is outside [{}, {}]",
+        v.name,
+        v.min.map_or("-inf".into(), |m| m.to_string()),
+        v.max.map_or("+inf".into(), |m| m.to_string())
+    ))
 }
 
 impl<M: CoSimModel> Instance<M> {

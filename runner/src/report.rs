@@ -738,16 +738,23 @@ pub fn markdown(results: &[ScenarioResult], claims: &[Claim], ctx: &ReportContex
                 if m.envelope_ok { "ok" } else { "left" }
             );
         }
+        let estimates = if faults.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " f̂ err: RMS of f̂ − f after 5.5 s ({}), on the channels with a fault;",
+                faults
+                    .iter()
+                    .map(|&i| format!("{} in {}", FAULT_NAMES[i], FAULT_UNITS[i]))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
         let _ = writeln!(
             w,
-            "\nRMS errors after 5.5 s (m for x, y, z; rad for angles); f̂ err: RMS of f̂ − f after 5.5 s \
-             ({}); effort ∫‖u_p‖² dt; chattering: total variation of u_p per second; sat.: time with a \
-             rotor command at 0 or Ω_max; envelope: whether the flight stayed inside the gains' Lipschitz envelope.\n",
-            faults
-                .iter()
-                .map(|&i| format!("{} in {}", FAULT_NAMES[i], FAULT_UNITS[i]))
-                .collect::<Vec<_>>()
-                .join(", ")
+            "\nRMS errors after 5.5 s (m for x, y, z; rad for angles);{estimates} effort ∫‖u_p‖² dt; \
+             chattering: total variation of u_p per second; sat.: time with a rotor command at 0 or \
+             Ω_max; envelope: whether the flight stayed inside the gains' Lipschitz envelope.\n"
         );
         if let Some((_, stems)) = ctx.figures.iter().find(|(s, _)| *s == r.scenario) {
             for stem in stems {
