@@ -137,6 +137,14 @@ pub enum Verdict {
 }
 
 impl Verdict {
+    fn plain(self) -> &'static str {
+        match self {
+            Verdict::Supported => "supported",
+            Verdict::NotSupported => "not supported",
+            Verdict::NotTested => "not tested",
+        }
+    }
+
     fn text(self) -> &'static str {
         match self {
             Verdict::Supported => "supported",
@@ -655,7 +663,7 @@ pub fn markdown(results: &[ScenarioResult], claims: &[Claim], ctx: &ReportContex
     }
     let _ = writeln!(w);
     for c in claims {
-        let _ = writeln!(w, "- **{}, {}.** {}", c.id, c.verdict.text(), c.evidence);
+        let _ = writeln!(w, "- **{} — {}.** {}", c.id, c.verdict.plain(), c.evidence);
     }
     let _ = writeln!(
         w,

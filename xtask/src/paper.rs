@@ -43,7 +43,10 @@ pub fn run(root: &Path, out: &Path) -> Result<()> {
         .status()
         .with_context(|| format!("cannot run {}", binary.display()))?;
     if !status.success() {
-        bail!("octoftc paper failed ({status}); {} left as it was", out.display());
+        bail!(
+            "octoftc paper failed ({status}); {} left as it was",
+            out.display()
+        );
     }
     Ok(())
 }
