@@ -427,3 +427,42 @@ fn do_step_get_real_and_set_real_do_not_allocate() {
         assert!(values.iter().all(|v| v.is_finite()), "{kind}");
     }
 }
+
+#[test]
+fn the_fast_finite_check_sees_a_non_finite_value_in_every_output() {
+    let mut fmu = initialised(ControllerKind::Proposed);
+    assert_eq!(fresh().outputs_finite(), None);
+    fmu.do_step(0.0, 1e-3, &mut Log::silent()).unwrap();
+    assert_eq!(fmu.outputs_finite(), Some(true));
+    let mut values = Vec::new();
+    fmu_names::controller_output_values(fmu.controller.as_ref().unwrap().outputs(), &mut values);
+    assert_eq!(values.len(), 43);
+    for i in 0..values.len() {
+        for bad in [f64::NAN, f64::NEG_INFINITY] {
+            let mut v = values.clone();
+            v[i] = bad;
+            let outputs = fmu_names::controller_outputs_from_values(&v).unwrap();
+            assert!(!finite(&outputs), "output {i} = {bad} not seen");
+        }
+    }
+}
+
+#[test]
+fn the_bulk_read_gives_what_reading_each_value_gives() {
+    let mut fmu = initialised(ControllerKind::Proposed);
+    fmu.do_step(0.0, 1e-3, &mut Log::silent()).unwrap();
+    let outputs: Vec<u32> = fmu_names::names(&fmu_names::CONTROLLER_OUTPUTS)
+        .iter()
+        .map(|n| variable(n).vr)
+        .collect();
+    let mut bulk = vec![0.0; outputs.len()];
+    assert!(fmu.get_reals(&outputs, &mut bulk).unwrap());
+    let each: Vec<f64> = outputs
+        .iter()
+        .map(|&vr| fmu.get_real(vr).unwrap())
+        .collect();
+    assert_bits_equal(&bulk, &each, "outputs");
+    let mixed = [outputs[0], variable("y[1]").vr];
+    assert!(!fmu.get_reals(&mixed, &mut [0.0; 2]).unwrap());
+    assert!(!fresh().get_reals(&outputs, &mut bulk).unwrap());
+}

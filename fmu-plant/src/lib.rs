@@ -124,6 +124,21 @@ impl PlantFmu {
 }
 
 /// The output with value reference `vr`, if it is one.
+/// Every Real output is finite (every one is a field of `PlantOutputs`; the table has no locals).
+fn finite(o: &PlantOutputs) -> bool {
+    [
+        o.y.as_slice(),
+        o.x_true.as_slice(),
+        o.fa_true.as_slice(),
+        o.fs_true.as_slice(),
+        o.omega_actual.as_slice(),
+        &[o.omega_d],
+    ]
+    .iter()
+    .all(|part| part.iter().all(|x| x.is_finite()))
+}
+
+#[inline]
 fn output(o: &PlantOutputs, vr: u32) -> Option<f64> {
     let i = (vr % 100) as usize;
     match vr - vr % 100 {
@@ -162,16 +177,37 @@ impl CoSimModel for PlantFmu {
         })
     }
 
+    #[inline]
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
+        // Outputs first: they are what a master reads every step.
+        if self.plant.is_some()
+            && let Some(x) = output(&self.outputs, vr)
+        {
+            return Ok(x);
+        }
         if let Some(x) = self.store.real(vr) {
             return Ok(x);
         }
         let value = match &self.plant {
-            Some(_) => output(&self.outputs, vr),
+            Some(_) => None,
             // Initialization mode: the outputs the parameters as set give at t_0.
             None => output(&self.build_plant()?.outputs(), vr),
         };
         value.ok_or_else(|| ModelError::unknown_vr(vr))
+    }
+
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<bool, ModelError> {
+        if self.plant.is_none() {
+            return Ok(false);
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            match output(&self.outputs, vr) {
+                Some(x) => *o = x,
+                // A parameter or the time: the layer reads value by value.
+                None => return Ok(false),
+            }
+        }
+        Ok(true)
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
@@ -230,6 +266,11 @@ impl CoSimModel for PlantFmu {
         self.outputs = next.outputs();
         self.plant = Some(next);
         Ok(StepOutcome::Complete)
+    }
+
+    fn outputs_finite(&self) -> Option<bool> {
+        self.plant.as_ref()?;
+        Some(finite(&self.outputs))
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {

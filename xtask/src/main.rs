@@ -1,12 +1,14 @@
 //! `cargo xtask <command>`: the project's automation, in Rust so it runs wherever cargo does.
 //!
-//! - `paper`: the paper's three scenarios × every controller, a table on stdout and
-//!   `out/paper/metrics.csv`;
+//! - `paper`: builds the FMUs and the runner, then `octoftc paper --out out/paper`: the paper's
+//!   three scenarios × every controller through the FMUs, with the metrics, the report and the
+//!   figures;
 //! - `test`: installs what a fresh machine lacks, then runs every check and test suite;
 //! - `gains`: regenerates the committed default gains file (or, with `--plant`/`--out`, another
 //!   plant's) with `synth design`, run as a subprocess: xtask must not depend on `lmi`/`synth`,
 //!   whose BLAS it installs;
-//! - `fmus`: builds and packages the plant and controller FMUs into `target/fmu/`;
+//! - `fmus`: builds and packages the plant and controller FMUs into `target/fmu/`, with the SSP
+//!   file of their closed loop (`octoftc.ssp`);
 //! - `native`: writes one native closed-loop run as CSV under the FMU variable names.
 
 mod fmus;
@@ -14,6 +16,7 @@ mod native;
 mod paper;
 mod process;
 mod setup;
+mod ssp;
 mod suite;
 
 use anyhow::{Result, bail};
@@ -57,13 +60,13 @@ fn run() -> Result<()> {
         Some("paper") => {
             let out = match args.get(1).map(String::as_str) {
                 None => root.join("out/paper"),
-                Some("--out") => PathBuf::from(
+                Some("--out") => caller_dir.join(
                     args.get(2)
                         .ok_or_else(|| anyhow::anyhow!("--out needs a directory"))?,
                 ),
                 Some(other) => bail!("unknown argument `{other}`\n{USAGE}"),
             };
-            paper::run(&out)
+            paper::run(&root, &out)
         }
         Some("test") => suite::run(&root),
         Some("gains") => {
