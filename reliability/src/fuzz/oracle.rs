@@ -1,0 +1,322 @@
+//! What the harness expects of the FMUs, written from `docs/fmi.md` (the state-machine table,
+//! the per-variable set rules, the argument errors, the FMUstate byte format) independently of
+//! the layer's code: the fuzzer checks the binaries against the documentation.
+
+use crate::fmu::{Loaded, Var};
+use fmi2_import::{Causality, Initial, VarType, Variability};
+use sha2::{Digest, Sha256};
+
+/// The FMI 2.0 Co-Simulation states of docs/fmi.md, numbered as in the FMUstate header.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum M {
+    Instantiated = 1,
+    Init = 2,
+    StepComplete = 3,
+    StepFailed = 4,
+    Terminated = 5,
+    Error = 6,
+    Fatal = 7,
+}
+
+impl M {
+    pub const ALL: [M; 7] = [
+        M::Instantiated,
+        M::Init,
+        M::StepComplete,
+        M::StepFailed,
+        M::Terminated,
+        M::Error,
+        M::Fatal,
+    ];
+    pub fn from_byte(b: u8) -> Option<M> {
+        M::ALL.iter().copied().find(|m| *m as u8 == b)
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            M::Instantiated => "instantiated",
+            M::Init => "initializationMode",
+            M::StepComplete => "stepComplete",
+            M::StepFailed => "stepFailed",
+            M::Terminated => "terminated",
+            M::Error => "error",
+            M::Fatal => "fatal",
+        }
+    }
+}
+
+/// The exported functions a master calls on an instance.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum F {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+    Instantiate,
+    GetTypesPlatform,
+    GetVersion,
+}
+
+impl F {
+    pub const COUNT: usize = 34;
+
+    pub fn name(self) -> &'static str {
+        match self {
+            F::SetDebugLogging => "fmi2SetDebugLogging",
+            F::FreeInstance => "fmi2FreeInstance",
+            F::SetupExperiment => "fmi2SetupExperiment",
+            F::EnterInitializationMode => "fmi2EnterInitializationMode",
+            F::ExitInitializationMode => "fmi2ExitInitializationMode",
+            F::Terminate => "fmi2Terminate",
+            F::Reset => "fmi2Reset",
+            F::GetReal => "fmi2GetReal",
+            F::GetInteger => "fmi2GetInteger",
+            F::GetBoolean => "fmi2GetBoolean",
+            F::GetString => "fmi2GetString",
+            F::SetReal => "fmi2SetReal",
+            F::SetInteger => "fmi2SetInteger",
+            F::SetBoolean => "fmi2SetBoolean",
+            F::SetString => "fmi2SetString",
+            F::GetFMUstate => "fmi2GetFMUstate",
+            F::SetFMUstate => "fmi2SetFMUstate",
+            F::FreeFMUstate => "fmi2FreeFMUstate",
+            F::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
+            F::SerializeFMUstate => "fmi2SerializeFMUstate",
+            F::DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
+            F::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            F::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            F::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            F::DoStep => "fmi2DoStep",
+            F::CancelStep => "fmi2CancelStep",
+            F::GetStatus => "fmi2GetStatus",
+            F::GetRealStatus => "fmi2GetRealStatus",
+            F::GetIntegerStatus => "fmi2GetIntegerStatus",
+            F::GetBooleanStatus => "fmi2GetBooleanStatus",
+            F::GetStringStatus => "fmi2GetStringStatus",
+            F::Instantiate => "fmi2Instantiate",
+            F::GetTypesPlatform => "fmi2GetTypesPlatform",
+            F::GetVersion => "fmi2GetVersion",
+        }
+    }
+
+    /// The state-machine table of docs/fmi.md: may `self` be called in `m`?
+    pub fn allowed(self, m: M) -> bool {
+        use M::*;
+        let get = matches!(m, Init | StepComplete | StepFailed | Terminated | Error);
+        let set = matches!(m, Instantiated | Init | StepComplete);
+        let not_fatal = m != Fatal;
+        match self {
+            F::GetTypesPlatform | F::GetVersion | F::FreeInstance | F::Instantiate => true,
+            F::SetDebugLogging | F::Reset | F::CancelStep => not_fatal,
+            F::SetupExperiment | F::EnterInitializationMode => m == Instantiated,
+            F::ExitInitializationMode => m == Init,
+            F::Terminate => matches!(m, StepComplete | StepFailed),
+            F::GetReal | F::GetInteger | F::GetBoolean | F::GetString => get,
+            F::SetReal | F::SetInteger | F::SetBoolean | F::SetString => set,
+            F::GetFMUstate => get || m == Instantiated,
+            F::SetFMUstate
+            | F::FreeFMUstate
+            | F::SerializedFMUstateSize
+            | F::SerializeFMUstate
+            | F::DeSerializeFMUstate => not_fatal,
+            F::GetDirectionalDerivative => get,
+            F::SetRealInputDerivatives => set,
+            F::GetRealOutputDerivatives => {
+                matches!(m, StepComplete | StepFailed | Terminated | Error)
+            }
+            F::DoStep => m == StepComplete,
+            F::GetStatus
+            | F::GetRealStatus
+            | F::GetIntegerStatus
+            | F::GetBooleanStatus
+            | F::GetStringStatus => matches!(m, StepComplete | StepFailed | Terminated),
+        }
+    }
+
+    /// Calls that must leave the instance's saved state byte for byte as it was, whatever they
+    /// return.
+    pub fn pure(self) -> bool {
+        matches!(
+            self,
+            F::SetDebugLogging
+                | F::GetReal
+                | F::GetInteger
+                | F::GetBoolean
+                | F::GetString
+                | F::GetFMUstate
+                | F::FreeFMUstate
+                | F::SerializedFMUstateSize
+                | F::SerializeFMUstate
+                | F::DeSerializeFMUstate
+                | F::GetDirectionalDerivative
+                | F::SetRealInputDerivatives
+                | F::GetRealOutputDerivatives
+                | F::CancelStep
+                | F::GetStatus
+                | F::GetRealStatus
+                | F::GetIntegerStatus
+                | F::GetBooleanStatus
+                | F::GetStringStatus
+        )
+    }
+}
+
+/// docs/fmi.md, per-variable set rules (footnote 3 of the state table).
+pub fn settable(v: &Var, m: M) -> bool {
+    if v.variability == Variability::Constant || v.causality == Causality::Independent {
+        return false;
+    }
+    let input = v.causality == Causality::Input;
+    match m {
+        M::Instantiated => input || matches!(v.initial, Some(Initial::Exact | Initial::Approx)),
+        M::Init => input || v.initial == Some(Initial::Exact),
+        M::StepComplete => {
+            input || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
+        }
+        _ => false,
+    }
+}
+
+/// Relative time tolerance of SPEC §9.
+pub fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// Is `vr` a variable of type `ty`? (Enumerations are not used by our FMUs.)
+pub fn typed(fmu: &Loaded, vr: u32, ty: VarType) -> Option<&Var> {
+    fmu.var(vr).filter(|v| v.ty == ty)
+}
+
+/// The instance-level header of a saved state (docs/fmi.md, FMUstate byte format).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Header {
+    pub machine: u8,
+    pub flags: u8,
+    pub time: f64,
+    pub start: f64,
+    pub stop: f64,
+    pub tolerance: f64,
+    pub last_successful_time: f64,
+}
+
+pub const HEADER_LEN: usize = 80;
+pub const CHECKSUM_LEN: usize = 32;
+
+impl Header {
+    pub fn parse(b: &[u8]) -> Option<Header> {
+        if b.len() < HEADER_LEN {
+            return None;
+        }
+        let f = |o: usize| f64::from_le_bytes(b[o..o + 8].try_into().unwrap_or_default());
+        Some(Header {
+            machine: b[28],
+            flags: b[29],
+            time: f(32),
+            start: f(40),
+            stop: f(48),
+            tolerance: f(56),
+            last_successful_time: f(64),
+        })
+    }
+    pub fn stop_time(&self) -> Option<f64> {
+        (self.flags & 2 != 0).then_some(self.stop)
+    }
+}
+
+/// The loading checks of docs/fmi.md, in its order: length, magic, version, announced
+/// length, checksum, interface hash, machine state and flags, finite times. `Ok` means
+/// `fmi2DeSerializeFMUstate` must accept the buffer.
+pub fn envelope_check(b: &[u8], guid16: &[u8; 16]) -> Result<(), &'static str> {
+    if b.len() < HEADER_LEN + CHECKSUM_LEN {
+        return Err("too short");
+    }
+    if &b[0..8] != b"FMI2STAT" {
+        return Err("magic");
+    }
+    if u16::from_le_bytes([b[8], b[9]]) != 1 {
+        return Err("version");
+    }
+    let n = u64::from_le_bytes(b[72..80].try_into().unwrap_or_default());
+    if (HEADER_LEN as u64)
+        .checked_add(n)
+        .and_then(|x| x.checked_add(CHECKSUM_LEN as u64))
+        != Some(b.len() as u64)
+    {
+        return Err("announced length");
+    }
+    let body = b.len() - CHECKSUM_LEN;
+    if Sha256::digest(&b[..body])[..] != b[body..] {
+        return Err("checksum");
+    }
+    if &b[12..28] != guid16 {
+        return Err("GUID");
+    }
+    let h = Header::parse(b).ok_or("header")?;
+    if !(1..=6).contains(&h.machine) {
+        return Err("machine state");
+    }
+    if h.flags & !0x0f != 0 {
+        return Err("flags");
+    }
+    if !(h.time.is_finite() && h.start.is_finite() && h.last_successful_time.is_finite()) {
+        return Err("times");
+    }
+    Ok(())
+}
+
+/// Recompute the payload length and the checksum of a (possibly edited) buffer.
+pub fn resign(b: &mut Vec<u8>) {
+    if b.len() < HEADER_LEN + CHECKSUM_LEN {
+        return;
+    }
+    b.truncate(b.len() - CHECKSUM_LEN);
+    let n = (b.len() - HEADER_LEN) as u64;
+    b[72..80].copy_from_slice(&n.to_le_bytes());
+    let d = Sha256::digest(&b[..]);
+    b.extend_from_slice(&d);
+}
+
+/// The payload of a well-formed buffer.
+pub fn payload(b: &[u8]) -> &[u8] {
+    if b.len() < HEADER_LEN + CHECKSUM_LEN {
+        return &[];
+    }
+    &b[HEADER_LEN..b.len() - CHECKSUM_LEN]
+}
+
+/// The log categories declared in `<LogCategories>` (docs/fmi.md, Logging).
+pub const CATEGORIES: [&str; 7] = [
+    "logEvents",
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logStatusFatal",
+    "logCalls",
+    "logAll",
+];

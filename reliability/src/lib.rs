@@ -1,0 +1,20 @@
+//! # reliability — how hard are the FMUs to break?
+//!
+//! The reliability campaign of `docs/reliability.md`: the two FMU binaries are driven as a
+//! master we do not control would drive them, through the FMI 2.0 C ABI only (`dlopen`, never
+//! by linking the FMU crates).
+//!
+//! - [`abi`]: every exported function of one binary, resolved with libloading;
+//! - [`log`]: the C-variadic logger (`csrc/logger.c`) and the per-instance message sink;
+//! - [`binaries`]: which `.so` files are loaded (the fresh debug cdylibs, or the files named
+//!   by `OCTOFTC_PLANT_SO` / `OCTOFTC_FTC_SO`, e.g. an AddressSanitizer build);
+//! - [`fmu`]: a loaded binary and its modelDescription.xml;
+//! - [`fuzz`]: the call-sequence fuzzer — programs decoded from bytes, an oracle written from
+//!   `docs/fmi.md`, and the executor that checks it after every call.
+
+pub mod abi;
+pub mod binaries;
+pub mod fmu;
+pub mod fuzz;
+pub mod log;
+pub mod slave;
