@@ -105,6 +105,12 @@ pub enum ControllerError {
     Plant(#[from] octorotor::ParamError),
     #[error("communication step {0} s is not finite and > 0")]
     Step(f64),
+    #[error(
+        "communication step {0} s is longer than {max} s: it would need more than {n} RK4 substeps of at most 1 ms",
+        max = rk4::MAX_STEP,
+        n = rk4::MAX_SUBSTEPS
+    )]
+    StepTooLong(f64),
     #[error("input `{name}` = {value} is not finite")]
     Input { name: String, value: f64 },
     #[error("the controller state became non-finite at t = {0} s")]
@@ -272,6 +278,7 @@ impl Controller {
         if !(h.is_finite() && h > 0.0) {
             return Err(ControllerError::Step(h));
         }
+        let substeps = rk4::substeps(h, DT_MAX).ok_or(ControllerError::StepTooLong(h))?;
         for (i, v) in inputs.y.iter().enumerate() {
             if !v.is_finite() {
                 return Err(ControllerError::Input {
@@ -298,7 +305,7 @@ impl Controller {
             next.initialise(&inputs.y, &reference);
         }
         let (outputs, held) = next.control(&inputs.y, &reference);
-        next.integrate(t, h, &held);
+        next.integrate(t, h, substeps, &held);
         if !next.state.iter().all(|v| v.is_finite()) {
             return Err(ControllerError::NonFinite(t + h));
         }
@@ -812,9 +819,8 @@ impl<'a> Dynamic<'a> {
         ds
     }
 
-    /// RK4 over [t, t + h] in `ceil(h / 1 ms)` substeps with the held values.
-    fn integrate(&mut self, t: f64, h: f64, held: &Held) {
-        let n = rk4::substeps(h, DT_MAX);
+    /// RK4 over [t, t + h] in `n = ceil(h / 1 ms)` substeps with the held values.
+    fn integrate(&mut self, t: f64, h: f64, n: usize, held: &Held) {
         let dt = h / n as f64;
         for j in 0..n {
             let start = t + j as f64 * dt;
@@ -887,6 +893,12 @@ mod tests {
         assert!(err.to_string().contains("y[5]"), "{err}");
         assert!(c.step(1e-3, 0.0, &hover_inputs()).is_err());
         assert!(c.step(1e-3, -1e-3, &hover_inputs()).is_err());
+        for h in [1e3, 1e300, f64::MAX] {
+            assert_eq!(
+                c.step(1e-3, h, &hover_inputs()).unwrap_err(),
+                ControllerError::StepTooLong(h)
+            );
+        }
         assert_eq!(c.save(), before);
     }
 

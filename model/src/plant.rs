@@ -25,6 +25,12 @@ pub enum PlantError {
     InitialState { index: usize, value: f64 },
     #[error("communication step {0} s is not finite and > 0")]
     Step(f64),
+    #[error(
+        "communication step {0} s is longer than {max} s: it would need more than {n} RK4 substeps of at most 1 ms",
+        max = rk4::MAX_STEP,
+        n = rk4::MAX_SUBSTEPS
+    )]
+    StepTooLong(f64),
     #[error("the plant state became non-finite at t = {0} s")]
     NonFinite(f64),
 }
@@ -139,7 +145,7 @@ impl Plant {
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::Step(h));
         }
-        let n = rk4::substeps(h, DT_MAX);
+        let n = rk4::substeps(h, DT_MAX).ok_or(PlantError::StepTooLong(h))?;
         let dt = h / n as f64;
         let mut full = Full::zeros();
         full.fixed_rows_mut::<STATES>(0).copy_from(&self.state);
@@ -524,6 +530,11 @@ mod tests {
         let mut plant = hover_plant(FaultConfig::default());
         assert_eq!(plant.step(0.0, 0.0), Err(PlantError::Step(0.0)));
         assert!(plant.step(0.0, f64::NAN).is_err());
+        let before = plant.clone();
+        for h in [1e3, 1e300, f64::MAX] {
+            assert_eq!(plant.step(0.0, h), Err(PlantError::StepTooLong(h)));
+        }
+        assert_eq!(plant, before, "a refused step changes nothing");
         let mut x0 = State::zeros();
         x0[4] = f64::INFINITY;
         let err = Plant::new(PlantParams::default(), FaultConfig::default(), x0, 0.0).unwrap_err();

@@ -1,0 +1,75 @@
+//! One regression test per finding of the reliability campaign (docs/reliability.md,
+//! "Findings"), each through the C ABI of the FMU binaries as a master would see it.
+
+use reliability::abi;
+use reliability::binaries::Which;
+use reliability::fmu::Loaded;
+use reliability::slave::Slave;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+/// Run `f` on a thread and fail (instead of hanging the suite) when it does not finish.
+fn within(limit: Duration, f: impl FnOnce() + Send + 'static) {
+    let (tx, rx) = mpsc::channel();
+    let worker = std::thread::spawn(move || {
+        f();
+        let _ = tx.send(());
+    });
+    match rx.recv_timeout(limit) {
+        Ok(()) => worker.join().expect("worker"),
+        Err(mpsc::RecvTimeoutError::Disconnected) => {
+            std::panic::resume_unwind(worker.join().expect_err("the worker panicked"))
+        }
+        Err(mpsc::RecvTimeoutError::Timeout) => panic!("still running after {limit:?}: hung"),
+    }
+}
+
+fn loaded(which: Which) -> Loaded {
+    Loaded::load(which).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn last_error(s: &Slave) -> String {
+    s.messages()
+        .iter()
+        .rev()
+        .find(|e| e.status == abi::ERROR || e.status == abi::FATAL)
+        .map(|e| e.message.clone())
+        .unwrap_or_default()
+}
+
+/// F1: a communication step of 1e300 s never returned (usize::MAX RK4 substeps), one of 1e6 s
+/// took 1e9 substeps, and f64::MAX made a single NaN substep (fmi2Fatal). Steps longer than
+/// 100 s are now an argument error, at once, with the instance unchanged.
+#[test]
+fn a_huge_communication_step_is_refused_at_once_and_changes_nothing() {
+    within(Duration::from_secs(120), || {
+        for which in Which::BOTH {
+            let fmu = loaded(which);
+            let mut s = Slave::new(&fmu, "huge-step", None).unwrap();
+            s.initialize(0.0, &[], &[]).unwrap();
+            assert_eq!(s.step(1e-3), abi::OK);
+            let before = s.state_bytes().unwrap();
+            for h in [100.001, 1e3, 1e6, 1e300, f64::MAX] {
+                let started = Instant::now();
+                assert_eq!(s.step(h), abi::ERROR, "{which:?}, h = {h}");
+                assert!(
+                    started.elapsed() < Duration::from_secs(1),
+                    "{which:?}, h = {h}"
+                );
+                assert!(
+                    last_error(&s).contains("longer than 100 s"),
+                    "{}",
+                    last_error(&s)
+                );
+                assert_eq!(s.state_bytes().unwrap(), before, "{which:?}, h = {h}");
+            }
+            let started = Instant::now();
+            assert_eq!(s.step(100.0), abi::OK, "{which:?}: {}", last_error(&s));
+            eprintln!(
+                "{which:?}: a 100 s step (100 000 substeps) took {:.2} s",
+                started.elapsed().as_secs_f64()
+            );
+            assert_eq!(s.step(1e-3), abi::OK);
+        }
+    });
+}
