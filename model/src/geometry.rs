@@ -65,7 +65,9 @@ pub struct RotorMap {
 }
 
 impl RotorMap {
-    pub fn new(params: &PlantParams) -> Self {
+    /// The map of `params`, or `None` when B_Ω B_Ωᵀ cannot be inverted in floating point or the
+    /// pseudo-inverse is not finite (extreme b, d, l: [`PlantParams::validate`] refuses them).
+    pub fn try_new(params: &PlantParams) -> Option<Self> {
         let (b, d, l) = (params.b, params.d, params.l);
         let bl = b * l;
         let mut b_omega = SMatrix::<f64, 4, ROTORS>::zeros();
@@ -93,14 +95,25 @@ impl RotorMap {
             }
         }
         let gram = b_omega * b_omega.transpose();
-        let gram_inverse = gram
-            .try_inverse()
-            .expect("B_Ω has full row rank for every valid parameter set");
-        Self {
-            b_omega,
-            pseudo_inverse: b_omega.transpose() * gram_inverse,
-            omega_max: params.omega_max,
+        let pseudo_inverse = b_omega.transpose() * gram.try_inverse()?;
+        if !(b_omega.iter().all(|x| x.is_finite()) && pseudo_inverse.iter().all(|x| x.is_finite()))
+        {
+            return None;
         }
+        Some(Self {
+            b_omega,
+            pseudo_inverse,
+            omega_max: params.omega_max,
+        })
+    }
+
+    /// The map of validated parameters.
+    ///
+    /// # Panics
+    /// When `params` fail [`PlantParams::validate`] in a way that makes the map singular.
+    pub fn new(params: &PlantParams) -> Self {
+        Self::try_new(params)
+            .expect("B_Ω B_Ωᵀ is invertible for parameters that pass PlantParams::validate")
     }
 
     /// Wrench produced by squared rotor speeds.

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::Path;
 
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, RotorMap};
 
 /// Physical parameters of the plant. Every one is a parameter of the plant FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -77,6 +77,11 @@ pub enum ParamError {
         value: f64,
         reason: &'static str,
     },
+    /// b, d and l are each valid but give a rotor map that floating point cannot invert.
+    #[error(
+        "plant parameters b = {b}, d = {d}, l = {l} give a rotor map B_Ω that is singular in floating point (B_Ω B_Ωᵀ cannot be inverted, or its inverse is not finite)"
+    )]
+    RotorMap { b: f64, d: f64, l: f64 },
     /// The file could not be read or parsed (unknown field, missing field, wrong type…).
     #[error("plant file {path}: {message}")]
     File { path: String, message: String },
@@ -132,6 +137,16 @@ impl PlantParams {
                 field: "Omega_max",
                 value: self.omega_max,
                 reason: "must exceed the hover speed sqrt(m g / (8 b))",
+            });
+        }
+        // (49) has full row rank for any b, d, l > 0, but its Gram matrix holds b², (b l)², d²,
+        // which underflow or overflow for extreme values (l = 1e-300 made RotorMap::new panic:
+        // docs/reliability.md, F2).
+        if RotorMap::try_new(self).is_none() {
+            return Err(ParamError::RotorMap {
+                b: self.b,
+                d: self.d,
+                l: self.l,
             });
         }
         Ok(())
@@ -220,6 +235,24 @@ impl PlantParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn extreme_rotor_coefficients_are_refused_instead_of_a_singular_rotor_map() {
+        for (b, d, l) in [
+            (1e-5, 3e-7, 1e-300),
+            (1e-5, 1e-300, 0.4),
+            (1e-5, 1e200, 0.4),
+        ] {
+            let p = PlantParams {
+                b,
+                d,
+                l,
+                ..Default::default()
+            };
+            assert_eq!(p.validate(), Err(ParamError::RotorMap { b, d, l }));
+            assert!(RotorMap::try_new(&p).is_none());
+        }
+    }
 
     #[test]
     fn defaults_are_valid_and_hover_is_448_rad_s() {

@@ -73,3 +73,39 @@ fn a_huge_communication_step_is_refused_at_once_and_changes_nothing() {
         }
     });
 }
+
+/// F2: valid-looking rotor coefficients (l = 1e-300: b·l underflows in B_Ω B_Ωᵀ) made
+/// `RotorMap::new` panic at fmi2ExitInitializationMode (caught: fmi2Fatal, the instance lost).
+/// They are now refused by the parameter validation, naming b, d and l, and the instance stays
+/// in initialization mode so the value can be corrected.
+#[test]
+fn a_singular_rotor_map_is_a_parameter_error_not_a_panic() {
+    for which in Which::BOTH {
+        let fmu = loaded(which);
+        let api = &fmu.api;
+        let mut s = Slave::new(&fmu, "rotor-map", None).unwrap();
+        let c = s.component();
+        unsafe {
+            assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), abi::OK);
+            assert_eq!((api.enter_initialization_mode)(c), abi::OK);
+        }
+        let l = fmu.vr("l");
+        for bad in [1e-300, 1e-160] {
+            assert_eq!(s.set_real(l, bad), abi::OK);
+            assert_eq!(
+                unsafe { (api.exit_initialization_mode)(c) },
+                abi::ERROR,
+                "{which:?}"
+            );
+            let e = last_error(&s);
+            assert!(
+                e.contains("rotor map") && e.contains("l = "),
+                "{which:?}: {e}"
+            );
+            assert!(!s.messages().iter().any(|m| m.message.contains("panic")));
+        }
+        assert_eq!(s.set_real(l, 0.4), abi::OK, "still in initialization mode");
+        assert_eq!(unsafe { (api.exit_initialization_mode)(c) }, abi::OK);
+        assert_eq!(s.step(1e-3), abi::OK);
+    }
+}
