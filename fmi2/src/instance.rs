@@ -104,6 +104,7 @@ impl From<ModelError> for Fail {
             ErrorKind::Invalid => Fail::Arg(m),
             ErrorKind::Failed => Fail::Failed(m),
             ErrorKind::Fatal => Fail::Fatal(m),
+            ErrorKind::Discard => Fail::Discard(m),
         }
     }
 }
@@ -375,7 +376,20 @@ impl<M: CoSimModel> Instance<M> {
         }
         // The master's communication point (within tolerance) becomes the FMU time, so the two
         // clocks never drift apart. Nothing is assigned before the model succeeds.
-        match self.model.do_step(t, h, &mut self.log)? {
+        let outcome = match self.model.do_step(t, h, &mut self.log) {
+            Ok(o) => o,
+            Err(e) if e.kind == ErrorKind::Discard => {
+                // Nothing was computed: the instance stays at its time, in stepFailed.
+                self.state = MachineState::StepFailed;
+                self.last_successful_time = self.time;
+                return Err(Fail::Discard(format!(
+                    "{}; the step [{t}, {end}] was not computed, the instance stays at t = {} (state stepFailed)",
+                    e.message, self.time
+                )));
+            }
+            Err(e) => return Err(e.into()),
+        };
+        match outcome {
             StepOutcome::Complete => {
                 self.time = end;
                 self.last_successful_time = end;

@@ -1,8 +1,9 @@
 //! Logging through the host's `fmi2CallbackLogger`.
 //!
 //! Every message goes out as `logger(env, instanceName, status, category, "%s", message)`: the
-//! message is never used as a format string. Errors and fatal errors are always sent when the
-//! host gave a logger; everything else only when its category is enabled (`loggingOn` at
+//! message is never used as a format string. Errors, fatal errors and discards (the reason a
+//! call did not return fmi2OK) are always sent when the host gave a logger; everything else only
+//! when its category is enabled (`loggingOn` at
 //! instantiation enables all categories, `fmi2SetDebugLogging` adds or removes some).
 
 use crate::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
@@ -102,10 +103,13 @@ impl Log {
         self.log(fmi2Status::Warning, Category::StatusWarning, args);
     }
 
-    /// Send one message if its category is enabled, or unconditionally for Error/Fatal.
+    /// Send one message if its category is enabled, or unconditionally for Discard/Error/Fatal.
     pub fn log(&mut self, status: fmi2Status, cat: Category, args: fmt::Arguments<'_>) {
         let Some(logger) = self.logger else { return };
-        let always = matches!(status, fmi2Status::Error | fmi2Status::Fatal);
+        let always = matches!(
+            status,
+            fmi2Status::Discard | fmi2Status::Error | fmi2Status::Fatal
+        );
         if !always && (self.mask & (1 << cat as u32)) == 0 {
             return;
         }

@@ -20,6 +20,12 @@ pub enum ErrorKind {
     Failed,
     /// Irrecoverable: `fmi2Fatal`, the instance enters the *fatal* state.
     Fatal,
+    /// From [`CoSimModel::do_step`]: the step cannot be computed (the model's state would become
+    /// non-finite), and nothing of it was: the model must be exactly as before the call.
+    /// `fmi2Discard`, the instance enters *stepFailed* at the step's start time (FMI 2.0
+    /// §4.2.2: the master may restore an FMUstate, reset or terminate). Elsewhere it is returned
+    /// as `fmi2Discard` with the instance unchanged.
+    Discard,
 }
 
 /// A typed error with a message, returned by every fallible [`CoSimModel`] method. The layer
@@ -46,6 +52,12 @@ impl ModelError {
     pub fn fatal(message: impl Into<Cow<'static, str>>) -> Self {
         ModelError {
             kind: ErrorKind::Fatal,
+            message: message.into(),
+        }
+    }
+    pub fn discard(message: impl Into<Cow<'static, str>>) -> Self {
+        ModelError {
+            kind: ErrorKind::Discard,
             message: message.into(),
         }
     }

@@ -343,7 +343,10 @@ impl CoSimModel for ControllerFmu {
             .ok_or_else(|| ModelError::failed("the controller is not initialised"))?;
         // Controller::step leaves the controller unchanged when it fails.
         controller.step(t, h, &inputs).map_err(|e| match e {
-            ControllerError::NonFinite(_) => ModelError::fatal(e.to_string()),
+            // Nothing was adopted: fmi2Discard at t (docs/reliability.md, F3).
+            ControllerError::NonFinite(_) => ModelError::discard(format!(
+                "{e}: the measurements drive the controller's observer and integrators beyond what f64 represents"
+            )),
             other => ModelError::invalid(other.to_string()),
         })?;
         Ok(StepOutcome::Complete)

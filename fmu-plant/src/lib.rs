@@ -224,7 +224,10 @@ impl CoSimModel for PlantFmu {
         let mut next = plant.clone();
         next.set_rotor_commands(&PerRotor::from(self.store.reals::<8>(vr::OMEGA)));
         next.step(t, h).map_err(|e| match e {
-            PlantError::NonFinite(_) => ModelError::fatal(e.to_string()),
+            // The copy diverged, the instance did not: fmi2Discard at t (docs/reliability.md, F3).
+            PlantError::NonFinite(_) => ModelError::discard(format!(
+                "{e}: the inputs and parameters drive the plant beyond what f64 represents"
+            )),
             other => ModelError::invalid(other.to_string()),
         })?;
         self.outputs = next.outputs();

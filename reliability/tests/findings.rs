@@ -109,3 +109,97 @@ fn a_singular_rotor_map_is_a_parameter_error_not_a_panic() {
         assert_eq!(s.step(1e-3), abi::OK);
     }
 }
+
+/// F3: a state that becomes non-finite inside a step (finite but huge inputs or parameters,
+/// measurements far outside the envelope) was fmi2Fatal, which loses the instance although the
+/// step had been computed on a copy. It is now fmi2Discard with the reason always logged; the
+/// instance stays at t_k in stepFailed with its last, finite outputs, and an FMUstate saved
+/// earlier restores it.
+#[test]
+fn a_diverging_step_is_a_discard_at_the_step_start_with_the_reason() {
+    // The plant: body rates of 1e200 rad/s overflow the gyroscopic products in one substep.
+    let plant = loaded(Which::Plant);
+    let mut s = Slave::new(&plant, "diverging-plant", None).unwrap();
+    s.initialize(
+        0.0,
+        &[("x0[10]", 1e200), ("x0[11]", 1e200), ("x0[12]", 1e200)],
+        &[],
+    )
+    .unwrap();
+    check_discard(&mut s, "plant state became non-finite");
+    // The controller: roll rate held at 1e3 rad/s, observer design A (the measured divergence
+    // time is about 20 ms; every command until then is in [0, Omega_max]).
+    let ftc = loaded(Which::Ftc);
+    let mut s = Slave::new(&ftc, "diverging-ftc", None).unwrap();
+    s.initialize(0.0, &[], &[("controller", 1)]).unwrap();
+    let y: Vec<u32> = (1..=12).map(|i| ftc.vr(&format!("y[{i}]"))).collect();
+    let cmd: Vec<u32> = (1..=8)
+        .map(|i| ftc.vr(&format!("Omega_cmd[{i}]")))
+        .collect();
+    let mut hostile = [0.0; 12];
+    hostile[9] = 1e3;
+    let mut out = [0.0; 8];
+    for k in 0.. {
+        assert!(
+            k < 1000,
+            "the controller did not diverge: the case lost its point"
+        );
+        assert_eq!(s.set_reals(&y, &hostile), abi::OK);
+        let before = s.state_bytes().unwrap();
+        let r = s.step_to(1e-3, (k + 1) as f64 * 1e-3);
+        if r != abi::OK {
+            let after = s.state_bytes().unwrap();
+            let payload = |b: &[u8]| b[80..b.len() - 32].to_vec();
+            assert!(
+                payload(&after) == payload(&before),
+                "the model adopted nothing"
+            );
+            check_discard_status(&mut s, r, "controller state became non-finite");
+            break;
+        }
+        assert_eq!(s.get_reals(&cmd, &mut out), abi::OK);
+        assert!(out.iter().all(|w| (0.0..=800.0).contains(w)), "{out:?}");
+    }
+}
+
+fn check_discard(s: &mut Slave, reason: &str) {
+    let r = s.step(1e-3);
+    check_discard_status(s, r, reason);
+}
+
+fn check_discard_status(s: &mut Slave, r: i32, reason: &str) {
+    assert_eq!(r, abi::DISCARD, "{:?}", s.messages().last());
+    let lines: Vec<_> = s
+        .messages()
+        .into_iter()
+        .filter(|e| e.status == abi::DISCARD)
+        .collect();
+    assert_eq!(
+        lines.len(),
+        1,
+        "one line saying why, with logging off: {lines:?}"
+    );
+    assert!(
+        lines[0].message.starts_with("fmi2DoStep: ") && lines[0].message.contains(reason),
+        "{}",
+        lines[0].message
+    );
+    assert_eq!(s.last_successful_time(), (abi::OK, s.time), "stays at t_k");
+    // stepFailed: the outputs can be read and are finite; another step is refused.
+    let outputs: Vec<u32> = s
+        .fmu
+        .vars
+        .iter()
+        .filter(|v| v.causality == fmi2_import::Causality::Output)
+        .map(|v| v.vr)
+        .collect();
+    let mut xs = vec![0.0; outputs.len()];
+    assert_eq!(s.get_reals(&outputs, &mut xs), abi::OK);
+    assert!(xs.iter().all(|x| x.is_finite()));
+    assert_eq!(
+        s.step(1e-3),
+        abi::ERROR,
+        "stepFailed: fmi2DoStep is illegal"
+    );
+    assert!(last_error(s).contains("Illegal call sequence"));
+}

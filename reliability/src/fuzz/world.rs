@@ -5,9 +5,9 @@
 //! 1. the status is an `fmi2Status` and never `fmi2Pending`; no call returns `fmi2Fatal` and
 //!    no panic reaches the boundary (a caught panic is logged "panic in the model");
 //! 2. every log line uses the format `"%s"`, a declared category and the instance's name; a
-//!    call returning `fmi2Error`/`fmi2Fatal` to an instance with a logger logs exactly one
-//!    line with that status, starting with the function's name, and a call returning anything
-//!    else logs no error line;
+//!    call returning `fmi2Discard`/`fmi2Error`/`fmi2Fatal` to an instance with a logger logs
+//!    exactly one line with that status, starting with the function's name, and a call
+//!    returning `fmi2OK` logs no such line;
 //! 3. the state machine: a call the table forbids returns `fmi2Error` ("Illegal call
 //!    sequence"); a call predicted to be invalid (NULL array with nvr > 0, unknown, mistyped,
 //!    non-finite, out-of-range or unsettable values, bad step, bad time, bad FMUstate…) returns
@@ -504,9 +504,11 @@ impl<'h> World<'h> {
         }
         let errors: Vec<&log::Entry> = msgs
             .iter()
-            .filter(|e| e.status == abi::ERROR || e.status == abi::FATAL)
+            .filter(|e| {
+                e.status == abi::ERROR || e.status == abi::FATAL || e.status == abi::DISCARD
+            })
             .collect();
-        if r == abi::ERROR || r == abi::FATAL {
+        if r == abi::ERROR || r == abi::FATAL || r == abi::DISCARD {
             if errors.len() != 1 || errors[0].status != r {
                 violation!(
                     self,
