@@ -25,7 +25,8 @@ pub mod table;
 use fmi2::state::{Reader, Writer};
 use fmi2::store::Store;
 use fmi2::{
-    CoSimModel, Experiment, InstantiationInfo, Log, ModelError, ModelInfo, StepOutcome, Variable,
+    Causality, CoSimModel, Experiment, InstantiationInfo, Log, ModelError, ModelInfo, StepOutcome,
+    Variable,
 };
 use octorotor::dynamics::State;
 use octorotor::geometry::PerRotor;
@@ -118,9 +119,30 @@ impl PlantFmu {
     /// A plant from the parameters as set, at the start time. Every validation error names the
     /// FMU variable (`m`, `loe[1]`, `x0[5]`, …).
     fn build_plant(&self) -> Result<Plant, ModelError> {
-        Plant::new(self.params()?, self.faults()?, self.x0(), self.start_time)
-            .map_err(|e| ModelError::invalid(e.to_string()))
+        let plant = Plant::new(self.params()?, self.faults()?, self.x0(), self.start_time)
+            .map_err(|e| ModelError::invalid(e.to_string()))?;
+        if let Some((name, x)) = non_finite_output(&plant.outputs()) {
+            return Err(ModelError::invalid(format!(
+                "the initial output `{name}` would be {x}: x0, the sensor faults or the physical \
+                 parameters are beyond what f64 represents"
+            )));
+        }
+        Ok(plant)
     }
+}
+
+/// The first output that is not finite, by name: a finite state can still give an infinite
+/// measurement (y = x + a sensor fault of 1e308) or a NaN fault signal (f_a with m = 1e-300), and
+/// an FMU must not adopt such outputs (docs/reliability.md, F4).
+fn non_finite_output(o: &PlantOutputs) -> Option<(&'static str, f64)> {
+    table::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .find_map(|v| {
+            output(o, v.vr)
+                .filter(|x| !x.is_finite())
+                .map(|x| (v.name, x))
+        })
 }
 
 /// The output with value reference `vr`, if it is one.
@@ -230,7 +252,15 @@ impl CoSimModel for PlantFmu {
             )),
             other => ModelError::invalid(other.to_string()),
         })?;
-        self.outputs = next.outputs();
+        let outputs = next.outputs();
+        if let Some((name, x)) = non_finite_output(&outputs) {
+            return Err(ModelError::discard(format!(
+                "the output `{name}` would be {x} at t = {}: the sensor faults or the state are \
+                 beyond what f64 represents",
+                t + h
+            )));
+        }
+        self.outputs = outputs;
         self.plant = Some(next);
         Ok(StepOutcome::Complete)
     }

@@ -68,6 +68,23 @@ pub struct ControllerOutputs {
 }
 
 impl ControllerOutputs {
+    /// Every output is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.omega_cmd.as_slice(),
+            self.u.as_slice(),
+            self.fa_hat.as_slice(),
+            self.fs_hat.as_slice(),
+            self.x_hat.as_slice(),
+            self.delta.as_slice(),
+            &[self.rho_bar],
+            self.att_cmd.as_slice(),
+            self.x_ref.as_slice(),
+        ]
+        .iter()
+        .all(|part| part.iter().all(|v| v.is_finite()))
+    }
+
     /// What the controller shows before its first step: hover on every rotor, zeros elsewhere
     /// (SPEC §9).
     pub fn before_first_step(params: &PlantParams) -> Self {
@@ -113,7 +130,7 @@ pub enum ControllerError {
     StepTooLong(f64),
     #[error("input `{name}` = {value} is not finite")]
     Input { name: String, value: f64 },
-    #[error("the controller state became non-finite at t = {0} s")]
+    #[error("the controller state or outputs became non-finite at t = {0} s")]
     NonFinite(f64),
 }
 
@@ -306,7 +323,8 @@ impl Controller {
         }
         let (outputs, held) = next.control(&inputs.y, &reference);
         next.integrate(t, h, substeps, &held);
-        if !next.state.iter().all(|v| v.is_finite()) {
+        // The outputs too: finite states can still overflow u (docs/reliability.md, F4).
+        if !(next.state.iter().all(|v| v.is_finite()) && outputs.is_finite()) {
             return Err(ControllerError::NonFinite(t + h));
         }
         let Dynamic {

@@ -154,7 +154,7 @@ fn a_diverging_step_is_a_discard_at_the_step_start_with_the_reason() {
                 payload(&after) == payload(&before),
                 "the model adopted nothing"
             );
-            check_discard_status(&mut s, r, "controller state became non-finite");
+            check_discard_status(&mut s, r, "controller state or outputs became non-finite");
             break;
         }
         assert_eq!(s.get_reals(&cmd, &mut out), abi::OK);
@@ -202,4 +202,44 @@ fn check_discard_status(s: &mut Slave, r: i32, reason: &str) {
         "stepFailed: fmi2DoStep is illegal"
     );
     assert!(last_error(s).contains("Illegal call sequence"));
+}
+
+/// F4: finite states can give non-finite outputs (y = x + a sensor bias or drift near f64::MAX). The plant adopted them and the layer's output check made the call
+/// fmi2Fatal, at fmi2ExitInitializationMode or after a step. The plant now checks its outputs
+/// before adopting anything: at initialization a parameter error naming the output (the instance
+/// stays in initialization mode, and a read there fails the same way instead of returning inf);
+/// in a step fmi2Discard at t_k.
+#[test]
+fn non_finite_outputs_are_refused_before_they_are_adopted() {
+    let plant = loaded(Which::Plant);
+    let api = &plant.api;
+    let mut s = Slave::new(&plant, "overflowing-outputs", None).unwrap();
+    let c = s.component();
+    unsafe {
+        assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), abi::OK);
+        assert_eq!((api.enter_initialization_mode)(c), abi::OK);
+    }
+    assert_eq!(s.set_real(plant.vr("x0[1]"), 1e308), abi::OK);
+    assert_eq!(s.set_real(plant.vr("sensor_bias[1]"), 1e308), abi::OK);
+    let mut y = [0.0];
+    assert_eq!(s.get_reals(&[plant.vr("y[1]")], &mut y), abi::ERROR);
+    assert!(
+        last_error(&s).contains("`y[1]` would be inf"),
+        "{}",
+        last_error(&s)
+    );
+    assert_eq!(unsafe { (api.exit_initialization_mode)(c) }, abi::ERROR);
+    assert!(
+        last_error(&s).contains("`y[1]` would be inf"),
+        "{}",
+        last_error(&s)
+    );
+    // Still in initialization mode: correct it, then drift into overflow at t = 1.2 s.
+    assert_eq!(s.set_real(plant.vr("x0[1]"), 0.0), abi::OK);
+    assert_eq!(s.set_real(plant.vr("sensor_bias[1]"), 0.0), abi::OK);
+    assert_eq!(s.set_real(plant.vr("sensor_drift[1]"), 1.5e308), abi::OK);
+    assert_eq!(unsafe { (api.exit_initialization_mode)(c) }, abi::OK);
+    assert_eq!(s.step(1.0), abi::OK);
+    let r = s.step(0.25);
+    check_discard_status(&mut s, r, "the output `y[1]` would be inf");
 }
