@@ -242,8 +242,16 @@ impl CoSimModel for ControllerFmu {
         }
         let value = match &self.controller {
             Some(c) => output(c.outputs(), vr),
-            // Initialization mode: what the FMU shows before its first step (SPEC §9).
-            None => output(&ControllerOutputs::before_first_step(&self.params()?), vr),
+            // Initialization mode: what the FMU shows before its first step (SPEC §9), from
+            // parameters that pass their validation (b = 0 gave a hover speed of +inf with
+            // fmi2OK: docs/reliability.md, F5).
+            None => {
+                let params = self.params()?;
+                params
+                    .validate()
+                    .map_err(|e| ModelError::invalid(e.to_string()))?;
+                output(&ControllerOutputs::before_first_step(&params), vr)
+            }
         };
         value.ok_or_else(|| ModelError::unknown_vr(vr))
     }

@@ -243,3 +243,36 @@ fn non_finite_outputs_are_refused_before_they_are_adopted() {
     let r = s.step(0.25);
     check_discard_status(&mut s, r, "the output `y[1]` would be inf");
 }
+
+/// F5: the controller's outputs in initialization mode (hover on every rotor) came from its `m`,
+/// `g`, `b` unchecked: b = 0 (allowed by the table's min = 0) returned Omega_cmd = +inf with
+/// fmi2OK, m = 0 NaN. A read there now fails with the parameter validation message, as the
+/// plant's does.
+#[test]
+fn controller_outputs_before_initialization_never_are_non_finite() {
+    let ftc = loaded(Which::Ftc);
+    let api = &ftc.api;
+    for (name, bad) in [("b", 0.0), ("m", 0.0), ("g", 0.0)] {
+        let mut s = Slave::new(&ftc, "init-mode-outputs", None).unwrap();
+        let c = s.component();
+        unsafe {
+            assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), abi::OK);
+            assert_eq!((api.enter_initialization_mode)(c), abi::OK);
+        }
+        assert_eq!(s.set_real(ftc.vr(name), bad), abi::OK);
+        let mut w = [f64::NAN];
+        assert_eq!(
+            s.get_reals(&[ftc.vr("Omega_cmd[1]")], &mut w),
+            abi::ERROR,
+            "{name}"
+        );
+        assert!(
+            last_error(&s).contains(&format!("`{name}` = 0")),
+            "{}",
+            last_error(&s)
+        );
+        assert_eq!(s.set_real(ftc.vr(name), 1.0), abi::OK);
+        assert_eq!(s.get_reals(&[ftc.vr("Omega_cmd[1]")], &mut w), abi::OK);
+        assert!(w[0].is_finite() && w[0] > 0.0, "{w:?}");
+    }
+}
