@@ -171,7 +171,7 @@ impl ControllerFmu {
             return Ok((Gains::bundled(), GainsSource::Compiled));
         };
         let path = dir.join(RESOURCE_GAINS);
-        match std::fs::read_to_string(&path) {
+        match ftc::gains::read_file(&path) {
             // A shipped file that reads but does not parse is an error, not a silent fallback.
             Ok(text) => {
                 let source = GainsSource::Resources(path);

@@ -413,13 +413,39 @@ impl ObserverGains {
     }
 }
 
+/// The largest gains file read (bytes): the committed one is 26 kB.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// The text of a gains file: a regular file of at most [`MAX_FILE_BYTES`], in UTF-8. The path
+/// comes from an FMU parameter, i.e. from whatever master loads the FMU: `/dev/zero` used to be
+/// read until the host ran out of memory, and a FIFO would block the read forever
+/// (docs/reliability.md, F6). Checking the kind first means a FIFO is never opened.
+pub fn read_file(path: &Path) -> Result<String, GainsError> {
+    use std::io::Read as _;
+    let fail = |message: String| GainsError::File {
+        path: path.display().to_string(),
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(fail("not a regular file".into()));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| fail(e.to_string()))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(fail(format!(
+            "larger than {MAX_FILE_BYTES} bytes: not a gains file"
+        )));
+    }
+    String::from_utf8(bytes).map_err(|_| fail("not UTF-8 text".into()))
+}
+
 impl Gains {
-    /// Reads, parses and validates a gains file.
+    /// Reads ([`read_file`]), parses and validates a gains file.
     pub fn from_file(path: &Path) -> Result<Self, GainsError> {
-        let text = std::fs::read_to_string(path).map_err(|e| GainsError::File {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text = read_file(path)?;
         Self::from_toml_str(&text).map_err(|e| match e {
             GainsError::File { message, .. } => GainsError::File {
                 path: path.display().to_string(),

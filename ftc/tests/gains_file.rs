@@ -2,10 +2,13 @@
 //! writes.
 
 use ftc::ObserverDesign;
-use ftc::gains::{DEFAULT_GAINS_TOML, Gains, GainsError, dynamic_matrix};
+use ftc::gains::{
+    DEFAULT_GAINS_TOML, Gains, GainsError, MAX_FILE_BYTES, dynamic_matrix, read_file,
+};
 use ftc::inner::InnerModel;
 use nalgebra::DMatrix;
 use octorotor::PlantParams;
+use std::path::Path;
 
 /// Largest real part of the eigenvalues (Schur with an iteration limit, balanced first: the
 /// observer error matrices mix entries from 1e-4 to 1e5).
@@ -182,4 +185,20 @@ fn atomic_write_replaces_whole_files_and_leaves_nothing_on_failure() {
     assert!(g.write_atomic(&missing).is_err());
     let leftovers: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
     assert_eq!(leftovers.len(), 1, "only gains.toml remains");
+}
+
+#[test]
+fn only_regular_files_of_bounded_size_are_read() {
+    for special in ["/dev/zero", "/dev/urandom", "/tmp"] {
+        let e = read_file(Path::new(special)).unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{special}: {e}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.toml");
+    std::fs::write(&big, vec![b'#'; MAX_FILE_BYTES as usize + 1]).unwrap();
+    let e = read_file(&big).unwrap_err().to_string();
+    assert!(e.contains("larger than"), "{e}");
+    let fine = dir.path().join("fine.toml");
+    std::fs::write(&fine, vec![b'#'; MAX_FILE_BYTES as usize]).unwrap();
+    assert_eq!(read_file(&fine).unwrap().len(), MAX_FILE_BYTES as usize);
 }

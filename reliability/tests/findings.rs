@@ -276,3 +276,61 @@ fn controller_outputs_before_initialization_never_are_non_finite() {
         assert!(w[0].is_finite() && w[0] > 0.0, "{w:?}");
     }
 }
+
+/// F6: `gains_file` is a path a master sets: "/dev/zero" was read to the end, i.e. until the
+/// host process was killed for lack of memory (measured: 24 GB resident, then the OOM killer);
+/// a FIFO would have blocked forever. Only regular files of at most 1 MiB are read now, so
+/// fmi2ExitInitializationMode refuses such a path at once, naming it. The check runs in a child
+/// process capped at 3 GB of address space, so a regression fails this test instead of taking
+/// the machine's memory.
+#[test]
+fn a_gains_file_that_never_ends_is_refused_without_reading_it() {
+    if std::env::var_os("RELIABILITY_F6_CHILD").is_some() {
+        return endless_gains_files_are_refused();
+    }
+    let so = reliability::binaries::binary(Which::Ftc).unwrap();
+    let exe = std::env::current_exe().unwrap();
+    let out = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 3000000 && exec \"$0\" \"$@\"")
+        .arg(&exe)
+        .args([
+            "a_gains_file_that_never_ends_is_refused_without_reading_it",
+            "--exact",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env("RELIABILITY_F6_CHILD", "1")
+        .env("OCTOFTC_FTC_SO", so)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success() && stdout.contains("1 passed"),
+        "the capped child failed ({}):\n{stdout}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn endless_gains_files_are_refused() {
+    within(Duration::from_secs(60), || {
+        let ftc = loaded(Which::Ftc);
+        let api = &ftc.api;
+        for path in ["/dev/zero", "/dev/urandom", "/tmp", "file:///dev/zero"] {
+            let s = Slave::new(&ftc, "endless-gains", None).unwrap();
+            let c = s.component();
+            unsafe {
+                assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), abi::OK);
+                assert_eq!((api.enter_initialization_mode)(c), abi::OK);
+                let vr = ftc.vr("gains_file");
+                let value = std::ffi::CString::new(path).unwrap();
+                let p = value.as_ptr();
+                assert_eq!((api.set_string)(c, &vr, 1, &p), abi::OK);
+                assert_eq!((api.exit_initialization_mode)(c), abi::ERROR, "{path}");
+            }
+            let e = last_error(&s);
+            assert!(e.contains("not a regular file"), "{path}: {e}");
+        }
+    });
+}
