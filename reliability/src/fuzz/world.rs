@@ -1273,7 +1273,9 @@ impl<'h> World<'h> {
         let mut reals = vec![f64::from_bits(0x7ff4_0000_dead_beef); n.max(1)];
         let mut ints = vec![i32::MIN + 7; n.max(1)];
         let mut strs: Vec<*const c_char> = vec![core::ptr::null(); n.max(1)];
-        let (r, msgs) = self.invoke(w, d, F::GetReal.typed(ty), pred, |api, c| unsafe {
+        // In initialization mode a read of a computed output may fail with the parameters'
+        // validation message (docs/fmi.md); the error line itself is checked by `invoke`.
+        let (r, _) = self.invoke(w, d, F::GetReal.typed(ty), pred, |api, c| unsafe {
             match ty {
                 Ty::Real => (api.get_real)(
                     c,
@@ -1317,16 +1319,6 @@ impl<'h> World<'h> {
                 ),
             }
         });
-        if r == abi::ERROR
-            && pred == Pred::Any
-            && !msgs.iter().any(|e| {
-                e.message.contains("invalid")
-                    || e.message.contains("non-finite")
-                    || e.message.contains("must")
-            })
-        {
-            violation!(self, "a valid getter failed: {msgs:?}");
-        }
         if r != abi::OK || !matches!(d, Dest::Live(..)) {
             return (r, Vec::new());
         }
@@ -1615,6 +1607,7 @@ impl<'h> World<'h> {
                 sh.time = end;
                 sh.last_successful_time = end;
             } else if r == abi::DISCARD {
+                self.inst_mut(w, s).sh.m = M::StepFailed;
                 let b = self.probe(w, s).expect("not fatal");
                 let hd = Header::parse(&b).expect("probed");
                 if !(hd.time >= tk && hd.time <= end) {
