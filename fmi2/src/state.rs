@@ -140,6 +140,39 @@ pub(crate) fn decode<'a>(bytes: &'a [u8], guid16: &[u8; 16]) -> Result<(Header, 
     if !h.time.is_finite() || !h.start_time.is_finite() || !h.last_successful_time.is_finite() {
         return Err("non-finite time in state buffer".into());
     }
+    // What this layer writes and nothing else: a checksum is no signature, so a buffer can be
+    // edited and re-signed, and the header must then hold what fmi2SetupExperiment accepts
+    // (docs/reliability.md, F7).
+    if bytes[10..12] != [0, 0] || bytes[30..32] != [0, 0] {
+        return Err("reserved header bytes are not zero".into());
+    }
+    if h.flags & (FLAG_STOP | FLAG_TOL) != 0 && h.flags & FLAG_SETUP == 0 {
+        return Err("a stop time or tolerance without an experiment set up".into());
+    }
+    if h.flags & FLAG_SETUP == 0 && h.start_time.to_bits() != 0 {
+        return Err("a start time without an experiment set up".into());
+    }
+    match h.flags & FLAG_STOP != 0 {
+        true if !(h.stop_time.is_finite() && h.stop_time >= h.start_time) => {
+            return Err(format!(
+                "stop time {} before the start time {} or not finite",
+                h.stop_time, h.start_time
+            ));
+        }
+        false if h.stop_time.to_bits() != 0 => {
+            return Err("a stop time without its flag".into());
+        }
+        _ => {}
+    }
+    match h.flags & FLAG_TOL != 0 {
+        true if !(h.tolerance.is_finite() && h.tolerance >= 0.0) => {
+            return Err(format!("tolerance {} is not finite and >= 0", h.tolerance));
+        }
+        false if h.tolerance.to_bits() != 0 => {
+            return Err("a tolerance without its flag".into());
+        }
+        _ => {}
+    }
     Ok((h, &bytes[HEADER_LEN..body]))
 }
 
@@ -316,5 +349,38 @@ mod tests {
             assert!(decode(&c, &[7; 16]).is_err(), "flipped byte {i}");
         }
         assert!(decode(&b, &[8; 16]).unwrap_err().contains("GUID"));
+    }
+
+    /// Re-sign after an edit, as a master that edits a buffer could.
+    fn resigned(mut b: Vec<u8>, edit: impl FnOnce(&mut [u8])) -> Vec<u8> {
+        edit(&mut b);
+        let body = b.len() - CHECKSUM_LEN;
+        let digest = Sha256::digest(&b[..body]);
+        b[body..].copy_from_slice(&digest);
+        b
+    }
+
+    #[test]
+    fn a_resigned_header_must_hold_what_setup_experiment_accepts() {
+        let b = sample();
+        assert!(decode(&resigned(b.clone(), |_| {}), &[7; 16]).is_ok());
+        let f64_at =
+            |o: usize, x: f64| move |b: &mut [u8]| b[o..o + 8].copy_from_slice(&x.to_le_bytes());
+        let cases: Vec<(Box<dyn FnOnce(&mut [u8])>, &str)> = vec![
+            (Box::new(f64_at(48, f64::NAN)), "stop time"),
+            (Box::new(f64_at(48, -1.0)), "stop time"),
+            (
+                Box::new(|b: &mut [u8]| b[29] = FLAG_STOP),
+                "without an experiment",
+            ),
+            (Box::new(|b: &mut [u8]| b[29] = 0), "without its flag"),
+            (Box::new(f64_at(56, 1e-6)), "tolerance without its flag"),
+            (Box::new(|b: &mut [u8]| b[11] = 1), "reserved"),
+            (Box::new(|b: &mut [u8]| b[31] = 1), "reserved"),
+        ];
+        for (edit, why) in cases {
+            let e = decode(&resigned(b.clone(), edit), &[7; 16]).unwrap_err();
+            assert!(e.contains(why), "{why}: {e}");
+        }
     }
 }

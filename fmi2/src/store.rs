@@ -117,7 +117,9 @@ impl<const N: usize> Store<N> {
         }
     }
 
-    /// Read values written by [`Store::save`] for the same table.
+    /// Read values written by [`Store::save`] for the same table. Every stored value must be one
+    /// `fmi2SetXXX` accepts (finite, inside the variable's `[min, max]`): a re-signed FMUstate can
+    /// carry anything, and would otherwise inject a NaN input (docs/reliability.md, F7).
     pub fn restore(&self, r: &mut Reader<'_>) -> Result<Self, String> {
         let mut s = self.clone();
         for x in &mut s.reals {
@@ -128,6 +130,23 @@ impl<const N: usize> Store<N> {
         }
         for b in &mut s.booleans {
             *b = r.bool()?;
+        }
+        for (i, v) in self.vars.iter().enumerate() {
+            if !is_stored(v) {
+                continue;
+            }
+            let x = match v.ty {
+                VarType::Real => s.reals[i],
+                VarType::Integer => f64::from(s.integers[i]),
+                _ => continue,
+            };
+            if !x.is_finite() || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+                return Err(format!(
+                    "the stored value {x} of \"{}\" is not one fmi2Set{} accepts",
+                    v.name,
+                    v.ty.xml_name()
+                ));
+            }
         }
         Ok(s)
     }
@@ -172,6 +191,27 @@ mod tests {
         assert_eq!(fresh.restore(&mut r).unwrap(), s);
         r.finish().unwrap();
         assert!(fresh.restore(&mut Reader::new(&out[..5])).is_err());
+    }
+
+    #[test]
+    fn restore_refuses_values_a_setter_would_refuse() {
+        const BOUNDED: [Variable; 3] = [
+            Variable::real("time", 0).independent(),
+            Variable::real("u", 1).input(0.5).min(0.0).max(1.0),
+            Variable::integer("n", 2).parameter(1.0).min(0.0).max(4.0),
+        ];
+        let s = Store::<3>::new(&BOUNDED);
+        for (u, n) in [(f64::NAN, 1), (2.0, 1), (-0.5, 1), (0.5, 5), (0.5, -1)] {
+            let mut out = Vec::new();
+            let mut t = s.clone();
+            t.reals[1] = u;
+            t.integers[2] = n;
+            t.save(&mut Writer(&mut out));
+            assert!(
+                s.restore(&mut Reader::new(&out)).is_err(),
+                "u = {u}, n = {n}"
+            );
+        }
     }
 
     #[test]

@@ -334,3 +334,123 @@ fn endless_gains_files_are_refused() {
         }
     });
 }
+
+/// An FMUstate edited and re-signed the way any master could (the SHA-256 checksum detects
+/// damage, it is no signature). `edit` gets the whole buffer.
+fn resigned(mut b: Vec<u8>, edit: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
+    edit(&mut b);
+    reliability::fuzz::oracle::resign(&mut b);
+    b
+}
+
+/// fmi2DeSerializeFMUstate, then fmi2SetFMUstate: the status of each.
+fn load_state(s: &Slave, bytes: &[u8]) -> (i32, i32) {
+    let api = &s.fmu.api;
+    let c = s.component();
+    let mut st = std::ptr::null_mut();
+    let r = unsafe {
+        (api.de_serialize_fmu_state)(c, bytes.as_ptr() as *const _, bytes.len(), &mut st)
+    };
+    if r != abi::OK {
+        return (r, r);
+    }
+    let set = unsafe { (api.set_fmu_state)(c, st) };
+    assert_eq!(unsafe { (api.free_fmu_state)(c, &mut st) }, abi::OK);
+    (r, set)
+}
+
+/// The payload offset of a stored Real: `Store::save` writes every table entry's f64 in table
+/// (= value reference) order first, so variable k of the model description is at 80 + 8 k.
+fn stored_real_offset(fmu: &Loaded, name: &str) -> usize {
+    80 + 8 * fmu.vars.iter().position(|v| v.name == name).unwrap()
+}
+
+fn stored_integer_offset(fmu: &Loaded, name: &str) -> usize {
+    80 + 8 * fmu.vars.len() + 4 * fmu.vars.iter().position(|v| v.name == name).unwrap()
+}
+
+/// F7: the layer's loader checked an FMUstate's envelope (length, magic, version, checksum,
+/// GUID, state byte, flags, times), then handed the payload's stored parameters and inputs to
+/// the model unchecked, and kept header fields that no call can produce. A re-signed buffer
+/// could thus set Omega[1] = NaN, loe[1] = 2, controller = 7, or a NaN stop time. Every stored
+/// value must now be one the setter accepts, and the header what fmi2SetupExperiment accepts;
+/// either failure is an fmi2Error with the instance unchanged.
+#[test]
+fn a_resigned_state_cannot_carry_values_the_setters_refuse() {
+    for which in Which::BOTH {
+        let fmu = loaded(which);
+        let mut s = Slave::new(&fmu, "resigned", None).unwrap();
+        s.initialize(0.0, &[], &[]).unwrap();
+        assert_eq!(s.step(1e-3), abi::OK);
+        let good = s.state_bytes().unwrap();
+        assert_eq!(
+            load_state(&s, &resigned(good.clone(), |_| {})),
+            (abi::OK, abi::OK)
+        );
+        let f64_at =
+            |o: usize, x: f64| move |b: &mut Vec<u8>| b[o..o + 8].copy_from_slice(&x.to_le_bytes());
+        // Header fields: refused by fmi2DeSerializeFMUstate already.
+        for (what, bad) in [
+            (
+                "NaN stop time",
+                resigned(good.clone(), |b| {
+                    b[29] |= 2;
+                    f64_at(48, f64::NAN)(b)
+                }),
+            ),
+            (
+                "tolerance behind a clear flag",
+                resigned(good.clone(), f64_at(56, 1e-3)),
+            ),
+        ] {
+            assert_eq!(load_state(&s, &bad).0, abi::ERROR, "{which:?}: {what}");
+        }
+        // Stored values: refused by fmi2SetFMUstate.
+        let (input, bounded, integer) = match which {
+            Which::Plant => ("Omega[1]", ("loe[1]", 2.0), ("geometry", 7i32)),
+            Which::Ftc => ("y[1]", ("filter_zeta", -1.0), ("controller", 7i32)),
+        };
+        let cases = [
+            (
+                format!("{input} = NaN"),
+                resigned(
+                    good.clone(),
+                    f64_at(stored_real_offset(&fmu, input), f64::NAN),
+                ),
+            ),
+            (
+                format!("{} = {}", bounded.0, bounded.1),
+                resigned(
+                    good.clone(),
+                    f64_at(stored_real_offset(&fmu, bounded.0), bounded.1),
+                ),
+            ),
+            (
+                format!("{} = {}", integer.0, integer.1),
+                resigned(good.clone(), |b| {
+                    let o = stored_integer_offset(&fmu, integer.0);
+                    b[o..o + 4].copy_from_slice(&integer.1.to_le_bytes())
+                }),
+            ),
+        ];
+        for (what, bad) in cases {
+            let before = s.state_bytes().unwrap();
+            assert_eq!(
+                load_state(&s, &bad),
+                (abi::OK, abi::ERROR),
+                "{which:?}: {what}"
+            );
+            assert!(
+                last_error(&s).contains("is not one fmi2Set"),
+                "{}",
+                last_error(&s)
+            );
+            assert_eq!(
+                s.state_bytes().unwrap(),
+                before,
+                "{which:?}: {what}: unchanged"
+            );
+        }
+        assert_eq!(s.step(1e-3), abi::OK);
+    }
+}

@@ -250,8 +250,9 @@ impl Header {
 }
 
 /// The loading checks of docs/fmi.md, in its order: length, magic, version, announced
-/// length, checksum, interface hash, machine state and flags, finite times. `Ok` means
-/// `fmi2DeSerializeFMUstate` must accept the buffer.
+/// length, checksum, interface hash, machine state and flags, finite times, the experiment
+/// fields as fmi2SetupExperiment accepts them. `Ok` means `fmi2DeSerializeFMUstate` must
+/// accept the buffer.
 pub fn envelope_check(b: &[u8], guid16: &[u8; 16]) -> Result<(), &'static str> {
     if b.len() < HEADER_LEN + CHECKSUM_LEN {
         return Err("too short");
@@ -286,6 +287,28 @@ pub fn envelope_check(b: &[u8], guid16: &[u8; 16]) -> Result<(), &'static str> {
     }
     if !(h.time.is_finite() && h.start.is_finite() && h.last_successful_time.is_finite()) {
         return Err("times");
+    }
+    // What fmi2SetupExperiment accepts, and zeros where a flag is clear.
+    if b[10..12] != [0, 0] || b[30..32] != [0, 0] {
+        return Err("reserved");
+    }
+    let setup = h.flags & 1 != 0;
+    if (h.flags & 6 != 0 && !setup) || (!setup && h.start.to_bits() != 0) {
+        return Err("no experiment");
+    }
+    if h.flags & 2 != 0 {
+        if !(h.stop.is_finite() && h.stop >= h.start) {
+            return Err("stop time");
+        }
+    } else if h.stop.to_bits() != 0 {
+        return Err("stop time without flag");
+    }
+    if h.flags & 4 != 0 {
+        if !(h.tolerance.is_finite() && h.tolerance >= 0.0) {
+            return Err("tolerance");
+        }
+    } else if h.tolerance.to_bits() != 0 {
+        return Err("tolerance without flag");
     }
     Ok(())
 }

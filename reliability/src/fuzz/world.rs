@@ -1610,7 +1610,9 @@ impl<'h> World<'h> {
                 self.inst_mut(w, s).sh.m = M::StepFailed;
                 let b = self.probe(w, s).expect("not fatal");
                 let hd = Header::parse(&b).expect("probed");
-                if !(hd.time >= tk && hd.time <= end) {
+                // Nothing computed: the FMU stays at its own time (which may differ from the
+                // master's t_k within the tolerance), or reached a point of the step.
+                if !(hd.time == time || (hd.time >= tk && hd.time <= end)) {
                     violation!(
                         self,
                         "a discarded step reached {} outside [{tk}, {end}]",
@@ -1834,7 +1836,13 @@ impl<'h> World<'h> {
                 sh.last_successful_time = hd.last_successful_time;
                 let now = self.probe(w, s).expect("not fatal");
                 if now != b {
-                    violation!(self, "the state set does not read back byte for byte");
+                    let at = now.iter().zip(&b).position(|(x, y)| x != y);
+                    violation!(
+                        self,
+                        "the state set does not read back byte for byte: {} vs {} bytes, first difference at {at:?} (header ends at 80)",
+                        now.len(),
+                        b.len()
+                    );
                 }
                 self.check_outputs(w, s);
             }
