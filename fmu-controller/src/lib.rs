@@ -382,6 +382,26 @@ impl CoSimModel for ControllerFmu {
             None
         };
         r.finish().map_err(bad)?;
+        // The controller is built from the stored parameters: a re-signed buffer must not pair
+        // the ones fmi2GetReal shows with others the controller runs on (docs/reliability.md, F8).
+        if let Some(c) = &controller {
+            let stored = ControllerFmu {
+                store: store.clone(),
+                gains_file: String::new(),
+                resource_dir: None,
+                controller: None,
+            };
+            let config = c.config();
+            if config.kind != stored.kind()?
+                || config.params != stored.params()?
+                || config.tunables != stored.tunables()
+                || config.allow_gains_mismatch != stored.boolean(vr::ALLOW_GAINS_MISMATCH)
+            {
+                return Err(bad(
+                    "the controller's configuration differs from the stored parameters".into(),
+                ));
+            }
+        }
         // Everything parsed: assign.
         self.store = store;
         self.gains_file = gains_file;

@@ -287,10 +287,35 @@ impl CoSimModel for PlantFmu {
             None
         };
         r.finish().map_err(bad)?;
-        // Everything parsed: assign.
-        if let Some(p) = &plant {
-            self.outputs = p.outputs();
+        if !start_time.is_finite() {
+            return Err(bad(format!("start time {start_time}")));
         }
+        // The plant is built from the stored parameters: a re-signed buffer must not pair one
+        // set of parameters (what fmi2GetReal shows) with another (what the plant integrates),
+        // nor restore outputs a step would refuse (docs/reliability.md, F8).
+        let outputs = match &plant {
+            Some(p) => {
+                let stored = PlantFmu {
+                    store: store.clone(),
+                    start_time,
+                    plant: None,
+                    outputs: self.outputs,
+                };
+                if p.params() != &stored.params()? || p.faults() != &stored.faults()? {
+                    return Err(bad(
+                        "the plant's parameters differ from the stored parameters".into(),
+                    ));
+                }
+                let outputs = p.outputs();
+                if let Some((name, x)) = non_finite_output(&outputs) {
+                    return Err(bad(format!("the output `{name}` would be {x}")));
+                }
+                outputs
+            }
+            None => self.outputs,
+        };
+        // Everything parsed: assign.
+        self.outputs = outputs;
         self.store = store;
         self.start_time = start_time;
         self.plant = plant;

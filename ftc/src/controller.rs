@@ -500,6 +500,29 @@ impl Controller {
         r.f64s(o.att_cmd.as_mut_slice())?;
         r.f64s(o.x_ref.as_mut_slice())?;
         r.finish()?;
+        // What `step` can produce, and nothing else: a re-signed FMUstate could otherwise set a
+        // NaN state or command a negative rotor speed (docs/reliability.md, F8).
+        let finite = |xs: &[f64]| xs.iter().all(|v| v.is_finite());
+        if !(finite(c.state.as_slice()) && finite(c.x_hat_initial.as_slice()) && c.time.is_finite())
+        {
+            return Err(SnapshotError::Invalid(
+                "non-finite controller state or time",
+            ));
+        }
+        if !c.outputs.is_finite() {
+            return Err(SnapshotError::Invalid("non-finite controller output"));
+        }
+        let omega_max = c.config.params.omega_max;
+        if !c
+            .outputs
+            .omega_cmd
+            .iter()
+            .all(|w| (0.0..=omega_max).contains(w))
+        {
+            return Err(SnapshotError::Invalid(
+                "a rotor command outside [0, Omega_max]",
+            ));
+        }
         Ok(c)
     }
 }

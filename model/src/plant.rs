@@ -332,6 +332,24 @@ impl Plant {
         plant.sample = r.u64()?;
         plant.substep = r.u64()?;
         r.finish()?;
+        // What `new` and `step` can produce, and nothing else: a re-signed FMUstate could
+        // otherwise restore a NaN state or a negative rotor speed (docs/reliability.md, F8).
+        let finite = |xs: &[f64]| xs.iter().all(|v| v.is_finite());
+        if !(finite(plant.state.as_slice())
+            && finite(plant.gust.as_slice())
+            && plant.time.is_finite())
+        {
+            return Err(SnapshotError::Invalid("non-finite state, gust or time"));
+        }
+        let speed = |w: &f64| (0.0..=params.omega_max).contains(w);
+        if !(plant.motor.iter().all(speed) && plant.command.iter().all(speed)) {
+            return Err(SnapshotError::Invalid(
+                "a rotor speed outside [0, Omega_max]",
+            ));
+        }
+        if params.tau_motor == 0.0 && plant.motor != plant.command {
+            return Err(SnapshotError::Invalid("an ideal motor not at its command"));
+        }
         Ok(plant)
     }
 }
@@ -523,6 +541,28 @@ mod tests {
         let mut bad = saved.clone();
         bad.push(0);
         assert!(Plant::restore(&bad).is_err());
+    }
+
+    #[test]
+    fn a_snapshot_holding_what_no_step_produces_is_refused() {
+        let plant = hover_plant(FaultConfig::default());
+        let saved = plant.save();
+        // The state follows the parameters, the faults and the seed: 4 + 4 + 12 + 1 + 4·4·8 …
+        // find it instead, from the hover command (the motor and the command: 16 values).
+        let hover = plant.params().hover_speed().to_le_bytes();
+        let at: Vec<usize> = (0..saved.len() - 8)
+            .filter(|&i| saved[i..i + 8] == hover)
+            .collect();
+        assert_eq!(at.len(), 16, "motor and command");
+        for (k, bad) in [(0, -1.0), (0, 801.0), (0, f64::NAN), (8, 450.0)] {
+            let mut b = saved.clone();
+            b[at[k]..at[k] + 8].copy_from_slice(&f64::to_le_bytes(bad));
+            assert!(Plant::restore(&b).is_err(), "speed {k} = {bad}");
+        }
+        let state_at = at[0] - 8 * STATES;
+        let mut b = saved.clone();
+        b[state_at..state_at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
+        assert!(Plant::restore(&b).is_err(), "NaN x");
     }
 
     #[test]

@@ -454,3 +454,85 @@ fn a_resigned_state_cannot_carry_values_the_setters_refuse() {
         assert_eq!(s.step(1e-3), abi::OK);
     }
 }
+
+/// Offsets of the f64 `x` in the model's snapshot: after the stored parameters and inputs
+/// (`Store::save`: 8 + 4 + 1 bytes per table entry), so not the parameter itself.
+fn snapshot_offsets(fmu: &Loaded, b: &[u8], x: f64) -> Vec<usize> {
+    let from = 80 + 13 * fmu.vars.len();
+    let bytes = x.to_le_bytes();
+    (from..b.len() - 32 - 8)
+        .filter(|&i| b[i..i + 8] == bytes)
+        .collect()
+}
+
+/// F8: the model snapshots inside an FMUstate (`Plant::save`, `Controller::save`) were parsed
+/// but not checked: a re-signed buffer restored a NaN state, a negative or above-Ω_max rotor
+/// speed or command, or a plant whose parameters differ from the ones fmi2GetReal shows, all
+/// with fmi2OK. Each is now refused (fmi2Error, the instance unchanged).
+#[test]
+fn a_resigned_state_cannot_restore_what_no_step_produces() {
+    let plant = loaded(Which::Plant);
+    let mut s = Slave::new(&plant, "resigned-plant", None).unwrap();
+    s.initialize(0.0, &[("x0[1]", 1.2345678)], &[]).unwrap();
+    let omega: Vec<u32> = (1..=8).map(|i| plant.vr(&format!("Omega[{i}]"))).collect();
+    assert_eq!(s.set_reals(&omega, &[451.25; 8]), abi::OK);
+    assert_eq!(s.step(1e-3), abi::OK);
+    let good = s.state_bytes().unwrap();
+    let x = snapshot_offsets(&plant, &good, 1.2345678);
+    let speeds = snapshot_offsets(&plant, &good, 451.25);
+    let mass = snapshot_offsets(&plant, &good, 1.64);
+    assert_eq!(
+        (x.len(), speeds.len(), mass.len()),
+        (1, 16, 1),
+        "the layout this test assumes"
+    );
+    let cases = [
+        ("x = NaN", x[0], f64::NAN),
+        ("a motor speed of -1", speeds[0], -1.0),
+        ("a command of 801", speeds[15], 801.0),
+        ("m = 1.7 in the plant, 1.64 stored", mass[0], 1.7),
+    ];
+    check_refused(&mut s, &good, &cases);
+
+    let ftc = loaded(Which::Ftc);
+    let mut s = Slave::new(&ftc, "resigned-ftc", None).unwrap();
+    s.initialize(0.0, &[], &[]).unwrap();
+    let good = s.state_bytes().unwrap();
+    let hover = s.real("Omega_cmd[1]");
+    let commands = snapshot_offsets(&ftc, &good, hover);
+    let kp = snapshot_offsets(&ftc, &good, 1.2);
+    assert_eq!(
+        (commands.len(), kp.len()),
+        (8, 1),
+        "the layout this test assumes"
+    );
+    let cases = [
+        ("Omega_cmd[1] = NaN", commands[0], f64::NAN),
+        ("Omega_cmd[1] = -5", commands[0], -5.0),
+        ("Omega_cmd[8] = 900", commands[7], 900.0),
+        ("kp = 1.3 in the controller, 1.2 stored", kp[0], 1.3),
+    ];
+    check_refused(&mut s, &good, &cases);
+}
+
+fn check_refused(s: &mut Slave, good: &[u8], cases: &[(&str, usize, f64)]) {
+    for &(what, at, x) in cases {
+        let before = s.state_bytes().unwrap();
+        let bad = resigned(good.to_vec(), |b| {
+            b[at..at + 8].copy_from_slice(&x.to_le_bytes())
+        });
+        let (deserialized, set) = load_state(s, &bad);
+        assert_eq!((deserialized, set), (abi::OK, abi::ERROR), "{what}");
+        let e = last_error(s);
+        assert!(e.contains("FMU state"), "{what}: {e}");
+        assert!(
+            s.state_bytes().unwrap() == before,
+            "{what}: the instance changed"
+        );
+    }
+    assert_eq!(
+        load_state(s, good),
+        (abi::OK, abi::OK),
+        "the unedited state still loads"
+    );
+}
