@@ -11,6 +11,11 @@ use std::path::Path;
 
 use crate::geometry::{Geometry, RotorMap};
 
+/// The fastest motor lag the plant integrates: half of the largest RK4 substep, so that
+/// dt / τ ≤ 2, inside RK4's stability interval (−2.78, 0] where its step factor is positive
+/// (no overshoot).
+pub const MIN_TAU_MOTOR: f64 = 0.5 * crate::rk4::DT_MAX;
+
 /// Physical parameters of the plant. Every one is a parameter of the plant FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -132,6 +137,16 @@ impl PlantParams {
                 });
             }
         }
+        // The motor lag is integrated with the body in RK4 substeps of up to 1 ms: a lag faster
+        // than half a substep leaves RK4's stability region (tau_motor = 0.35 ms commanded
+        // Omega_actual = -1.7e7 rad/s, 0.1 ms overflowed: docs/reliability.md, F9).
+        if self.tau_motor > 0.0 && self.tau_motor < MIN_TAU_MOTOR {
+            return Err(ParamError::Invalid {
+                field: "tau_motor",
+                value: self.tau_motor,
+                reason: "must be 0 (an ideal motor) or >= 0.0005 s: RK4 substeps of up to 1 ms are unstable for a faster lag",
+            });
+        }
         if self.omega_max <= self.hover_speed() {
             return Err(ParamError::Invalid {
                 field: "Omega_max",
@@ -235,6 +250,24 @@ impl PlantParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_motor_lag_faster_than_half_a_substep_is_refused() {
+        let with = |tau_motor| PlantParams {
+            tau_motor,
+            ..Default::default()
+        };
+        for tau in [1e-300, 1e-6, 3.5e-4, MIN_TAU_MOTOR * (1.0 - 1e-12)] {
+            let e = with(tau).validate().unwrap_err().to_string();
+            assert!(
+                e.contains("tau_motor") && e.contains("0.0005 s"),
+                "{tau}: {e}"
+            );
+        }
+        for tau in [0.0, MIN_TAU_MOTOR, 0.02] {
+            assert_eq!(with(tau).validate(), Ok(()), "{tau}");
+        }
+    }
 
     #[test]
     fn extreme_rotor_coefficients_are_refused_instead_of_a_singular_rotor_map() {

@@ -536,3 +536,33 @@ fn check_refused(s: &mut Slave, good: &[u8], cases: &[(&str, usize, f64)]) {
         "the unedited state still loads"
     );
 }
+
+/// F9: a motor lag tau_motor > 0 faster than about 0.36 ms (dt / τ beyond RK4's stability limit
+/// of 2.78 with 1 ms substeps) made the lag diverge: with 0.35 ms and a step of the command to
+/// 800 rad/s, Omega_actual reached -1.7e7 rad/s within 100 ms, with fmi2OK; with 0.1 ms it
+/// overflowed. Such a lag is now a parameter error (0 or at least 0.5 ms), and the fastest one
+/// allowed follows a command step monotonically, inside [0, Omega_max].
+#[test]
+fn a_motor_lag_too_fast_for_the_substep_is_refused() {
+    let plant = loaded(Which::Plant);
+    for tau in [3.5e-4, 1e-4, 1e-6] {
+        let mut s = Slave::new(&plant, "fast-motor", None).unwrap();
+        let e = s.initialize(0.0, &[("tau_motor", tau)], &[]).unwrap_err();
+        assert!(e.contains("ExitInitializationMode"), "{e}");
+        assert!(last_error(&s).contains("`tau_motor`"), "{}", last_error(&s));
+    }
+    let mut s = Slave::new(&plant, "fastest-motor", None).unwrap();
+    s.initialize(0.0, &[("tau_motor", 5e-4)], &[]).unwrap();
+    let omega: Vec<u32> = (1..=8).map(|i| plant.vr(&format!("Omega[{i}]"))).collect();
+    let actual = [plant.vr("Omega_actual[1]")];
+    assert_eq!(s.set_reals(&omega, &[800.0; 8]), abi::OK);
+    let mut previous = s.real("Omega_actual[1]");
+    for _ in 0..100 {
+        assert_eq!(s.step(1e-3), abi::OK);
+        let mut w = [0.0];
+        assert_eq!(s.get_reals(&actual, &mut w), abi::OK);
+        assert!(w[0] >= previous && w[0] <= 800.0, "{previous} -> {}", w[0]);
+        previous = w[0];
+    }
+    assert!(previous > 799.9, "{previous}");
+}
