@@ -539,6 +539,32 @@ fn instances_are_independent_and_free_in_any_order() {
     }
 }
 
+/// F10 (docs/reliability.md): the component check read a magic word at the model-dependent
+/// offset of that field, through a reference to the model's instance type. Memory that starts
+/// like an instance (here: the magic everywhere) passed that check and was then used as one;
+/// another FMU's smaller instance was read past its end (AddressSanitizer). The check now reads
+/// a 16-byte header at offset 0, which names the binary, and refuses anything else.
+#[test]
+fn memory_that_is_not_an_instance_of_this_binary_is_refused() {
+    let api = Api::load();
+    let mut fake = vec![u64::from_le_bytes(*b"FMI2INST"); 512];
+    let c = fake.as_mut_ptr() as C;
+    let mut x = 0.0;
+    unsafe {
+        assert_eq!((api.do_step)(c, 0.0, 1e-3, 1), ERROR);
+        assert_eq!((api.get_real)(c, &vr::X, 1, &mut x), ERROR);
+        assert_eq!((api.enter_init)(c), ERROR);
+        (api.free_instance)(c);
+    }
+    assert!(
+        fake.iter().all(|w| *w == u64::from_le_bytes(*b"FMI2INST")),
+        "nothing was written"
+    );
+    // A real instance still works next to it.
+    let f = Fmu::initialized(&api, "real", None);
+    assert_eq!(f.step(0.0, 1e-3), OK);
+}
+
 #[test]
 fn a_panic_in_do_step_is_fatal_and_contained() {
     let api = Api::load();

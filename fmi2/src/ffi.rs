@@ -6,7 +6,9 @@
 //! Illegal call sequence"), then every pointer and array argument, before touching anything.
 
 use crate::guid;
-use crate::instance::{CallResult, Fail, FmuStateBox, Instance, MachineState, STATE_TAG, mask};
+use crate::instance::{
+    CallResult, Fail, FmuStateBox, Instance, MachineState, STATE_TAG, is_ours, mask,
+};
 use crate::logging::{Category, Log};
 use crate::model::{CoSimModel, InstantiationInfo};
 use crate::table;
@@ -29,7 +31,9 @@ fn panic_message(p: &(dyn Any + Send)) -> &str {
 /// The common frame of every instance function.
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by `instantiate::<M>` and not yet freed.
+/// `c` must be NULL or a live component returned by `fmi2Instantiate` of an FMU built with this
+/// layer (this one's or another's: a foreign one is refused by its header, see
+/// `instance::InstanceHeader`).
 unsafe fn call<M: CoSimModel>(
     c: fmi2Component,
     fname: &'static str,
@@ -38,14 +42,12 @@ unsafe fn call<M: CoSimModel>(
 ) -> fmi2Status {
     let p = c as *mut Instance<M>;
     let r = catch_unwind(AssertUnwindSafe(|| {
-        if p.is_null() {
+        // SAFETY: per the function contract; only the header is read before the check.
+        if !unsafe { is_ours(p) } {
             return fmi2Status::Error;
         }
-        // SAFETY: per the function contract.
+        // SAFETY: a live instance of this binary, so of `M`.
         let inst = unsafe { &mut *p };
-        if !inst.is_valid() {
-            return fmi2Status::Error;
-        }
         if allowed & inst.state.bit() == 0 {
             inst.log.log(
                 fmi2Status::Error,
@@ -73,8 +75,8 @@ unsafe fn call<M: CoSimModel>(
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 // SAFETY: as above; the instance's fields are all valid even after a panic
                 // (no invariant spans a panic point except the model's own data).
-                if let Some(inst) = unsafe { p.as_mut() }
-                    && inst.is_valid()
+                if unsafe { is_ours(p) }
+                    && let Some(inst) = unsafe { p.as_mut() }
                 {
                     inst.state = MachineState::Fatal;
                     inst.log.log(
@@ -300,13 +302,12 @@ pub unsafe fn instantiate<M: CoSimModel>(
 pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
     let p = c as *mut Instance<M>;
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: per contract.
-        let Some(inst) = (unsafe { p.as_mut() }) else {
-            return;
-        };
-        if !inst.is_valid() {
+        // SAFETY: per contract; only the header is read before the check.
+        if !unsafe { is_ours(p) } {
             return;
         }
+        // SAFETY: a live instance of this binary.
+        let inst = unsafe { &mut *p };
         if inst.log.enabled(Category::Calls) {
             inst.log.log(
                 fmi2Status::OK,
@@ -315,8 +316,9 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
             );
         }
         inst.release();
-        // SAFETY: created by Box::into_raw in instantiate; `release` invalidated the magic so
-        // a second free of the same pointer is (best effort) detected rather than doubled.
+        // SAFETY: created by Box::into_raw in instantiate. `release` clears the magic, but a
+        // second free reads freed memory: undefined behaviour in the master, not defended
+        // (docs/reliability.md, "The line").
         drop(unsafe { Box::from_raw(p) });
     }));
 }

@@ -120,10 +120,49 @@ pub struct FmuStateBox {
     pub(crate) bytes: Vec<u8>,
 }
 
+/// One byte per FMU binary: its address names the library (each cdylib linking this crate has
+/// its own copy), and a library exports one model.
+static LIBRARY: u8 = 0;
+
+/// The first 16 bytes of every instance, at offset 0 whatever the model (`Instance` is
+/// `#[repr(C)]`). The layer reads them through the raw component pointer before it makes a
+/// reference: a live instance of another FMU binary built with this layer has them too, so a
+/// master that passes it to the wrong FMU's functions gets `fmi2Error`, not a read past the
+/// end of a smaller struct (AddressSanitizer: heap-buffer-overflow) or a type confusion
+/// (docs/reliability.md, F10).
+#[repr(C)]
+#[derive(Copy, Clone, PartialEq, Eq, Debug)]
+pub(crate) struct InstanceHeader {
+    magic: u64,
+    library: usize,
+}
+
+impl InstanceHeader {
+    fn ours() -> Self {
+        InstanceHeader {
+            magic: INSTANCE_MAGIC,
+            library: &LIBRARY as *const u8 as usize,
+        }
+    }
+}
+
+/// Is `p` a live instance made by this binary? Reads the 16-byte header only.
+///
+/// # Safety
+/// `p` must be NULL or point to at least 16 readable bytes (a component returned by an FMU
+/// built with this layer, live). A freed or garbage pointer is undefined behaviour in the master.
+pub(crate) unsafe fn is_ours<M: CoSimModel>(p: *const Instance<M>) -> bool {
+    // SAFETY: per the contract; an unaligned read, as `p` comes from the host.
+    !p.is_null()
+        && unsafe { (p as *const InstanceHeader).read_unaligned() } == InstanceHeader::ours()
+}
+
 /// One FMU instance. Owns the model, its logger, the per-variable string buffers returned by
 /// `fmi2GetString`, and every FMUstate it handed out (freed with the instance).
+#[repr(C)]
 pub struct Instance<M: CoSimModel> {
-    magic: u64,
+    /// First, at offset 0 (see [`InstanceHeader`]).
+    header: InstanceHeader,
     pub(crate) model: M,
     pub(crate) log: Log,
     info: InstantiationInfo,
@@ -231,7 +270,7 @@ fn check_bounds(v: &Variable, x: f64) -> Result<(), Fail> {
 impl<M: CoSimModel> Instance<M> {
     pub(crate) fn new(model: M, log: Log, info: InstantiationInfo, guid16: [u8; 16]) -> Self {
         Instance {
-            magic: INSTANCE_MAGIC,
+            header: InstanceHeader::ours(),
             model,
             log,
             info,
@@ -249,10 +288,6 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
-    pub(crate) fn is_valid(&self) -> bool {
-        self.magic == INSTANCE_MAGIC
-    }
-
     /// Free every FMUstate and invalidate the instance (called by fmi2FreeInstance).
     pub(crate) fn release(&mut self) {
         for p in self.states.drain(..) {
@@ -260,7 +295,7 @@ impl<M: CoSimModel> Instance<M> {
             // or in free_fmu_state, which removes it from the list first.
             drop(unsafe { Box::from_raw(p) });
         }
-        self.magic = 0;
+        self.header.magic = 0;
     }
 
     pub fn time(&self) -> f64 {

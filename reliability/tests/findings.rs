@@ -566,3 +566,56 @@ fn a_motor_lag_too_fast_for_the_substep_is_refused() {
     }
     assert!(previous > 799.9, "{previous}");
 }
+
+/// F10: a live instance of one FMU passed to the other FMU's functions (a master that mixes up
+/// its two handles) was checked by reading a magic word at the offset that field has in the
+/// *callee's* instance type: past the end of the smaller plant instance (AddressSanitizer:
+/// heap-buffer-overflow in `is_valid`, found by the libFuzzer campaign), and a type confusion
+/// whenever the word read happened to be the magic. Every instance now starts with a 16-byte
+/// header naming its binary; a foreign one is an fmi2Error (unlogged: the callee has no
+/// logger of that instance), and the instance it belongs to is untouched.
+#[test]
+fn an_instance_of_the_other_fmu_is_refused_and_left_untouched() {
+    let plant = loaded(Which::Plant);
+    let ftc = loaded(Which::Ftc);
+    let mut p = Slave::new(&plant, "victim-plant", None).unwrap();
+    p.initialize(0.0, &[], &[]).unwrap();
+    let mut c = Slave::new(&ftc, "victim-ftc", None).unwrap();
+    c.initialize(0.0, &[], &[]).unwrap();
+    for (callee, victim) in [(&ftc, &mut p), (&plant, &mut c)] {
+        let api = &callee.api;
+        let v = victim.component();
+        let before = victim.state_bytes().unwrap();
+        let mark = victim.messages().len();
+        let mut x = [0.0; 4];
+        let vrs = [0u32, 1, 2, 3];
+        let mut st = std::ptr::null_mut();
+        let statuses = unsafe {
+            [
+                (api.setup_experiment)(v, 0, 0.0, 0.0, 0, 0.0),
+                (api.enter_initialization_mode)(v),
+                (api.exit_initialization_mode)(v),
+                (api.do_step)(v, 0.0, 1e-3, 1),
+                (api.get_real)(v, vrs.as_ptr(), 4, x.as_mut_ptr()),
+                (api.set_real)(v, vrs[1..].as_ptr(), 1, x.as_ptr()),
+                (api.get_fmu_state)(v, &mut st),
+                (api.terminate)(v),
+                (api.reset)(v),
+                (api.set_debug_logging)(v, 1, 0, std::ptr::null()),
+            ]
+        };
+        unsafe { (api.free_instance)(v) };
+        assert!(statuses.iter().all(|s| *s == abi::ERROR), "{statuses:?}");
+        assert!(st.is_null());
+        assert_eq!(
+            victim.messages().len(),
+            mark,
+            "nothing logged into the victim"
+        );
+        assert!(
+            victim.state_bytes().unwrap() == before,
+            "the victim is untouched"
+        );
+        assert_eq!(victim.step(1e-3), abi::OK, "and alive");
+    }
+}
