@@ -227,7 +227,7 @@ pub enum Blob {
 pub enum Mutation {
     Truncate(u16),
     FlipBit(u16, u8),
-    Append(u8),
+    Append(u16),
     /// Change one byte and recompute the payload length and checksum, so the envelope is
     /// valid again and the check falls to the header fields or the model's payload parser.
     Resign(ResignedEdit),
@@ -575,7 +575,7 @@ fn blob(s: &mut Src) -> Blob {
             let m = match s.u8() % 8 {
                 0 => Mutation::Truncate(s.u16()),
                 1 => Mutation::FlipBit(s.u16(), s.u8()),
-                2 => Mutation::Append(1 + s.u8()),
+                2 => Mutation::Append(1 + u16::from(s.u8())),
                 _ => Mutation::Resign(match s.u8() % 9 {
                     0 => ResignedEdit::Byte(s.u16(), s.u8()),
                     1 => ResignedEdit::MachineState(s.u8()),
