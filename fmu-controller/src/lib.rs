@@ -171,7 +171,7 @@ impl ControllerFmu {
             return Ok((Gains::bundled(), GainsSource::Compiled));
         };
         let path = dir.join(RESOURCE_GAINS);
-        match std::fs::read_to_string(&path) {
+        match ftc::gains::read_file(&path) {
             // A shipped file that reads but does not parse is an error, not a silent fallback.
             Ok(text) => {
                 let source = GainsSource::Resources(path);
@@ -270,8 +270,16 @@ impl CoSimModel for ControllerFmu {
         }
         let value = match &self.controller {
             Some(_) => None,
-            // Initialization mode: what the FMU shows before its first step (SPEC §9).
-            None => output(&ControllerOutputs::before_first_step(&self.params()?), vr),
+            // Initialization mode: what the FMU shows before its first step (SPEC §9), from
+            // parameters that pass their validation (b = 0 gave a hover speed of +inf with
+            // fmi2OK: docs/reliability.md, F5).
+            None => {
+                let params = self.params()?;
+                params
+                    .validate()
+                    .map_err(|e| ModelError::invalid(e.to_string()))?;
+                output(&ControllerOutputs::before_first_step(&params), vr)
+            }
         };
         value.ok_or_else(|| ModelError::unknown_vr(vr))
     }
@@ -386,7 +394,10 @@ impl CoSimModel for ControllerFmu {
             .ok_or_else(|| ModelError::failed("the controller is not initialised"))?;
         // Controller::step leaves the controller unchanged when it fails.
         controller.step(t, h, &inputs).map_err(|e| match e {
-            ControllerError::NonFinite(_) => ModelError::fatal(e.to_string()),
+            // Nothing was adopted: fmi2Discard at t (docs/reliability.md, F3).
+            ControllerError::NonFinite(_) => ModelError::discard(format!(
+                "{e}: the measurements drive the controller's observer and integrators beyond what f64 represents"
+            )),
             other => ModelError::invalid(other.to_string()),
         })?;
         Ok(StepOutcome::Complete)
@@ -418,6 +429,26 @@ impl CoSimModel for ControllerFmu {
             None
         };
         r.finish().map_err(bad)?;
+        // The controller is built from the stored parameters: a re-signed buffer must not pair
+        // the ones fmi2GetReal shows with others the controller runs on (docs/reliability.md, F8).
+        if let Some(c) = &controller {
+            let stored = ControllerFmu {
+                store: store.clone(),
+                gains_file: String::new(),
+                resource_dir: None,
+                controller: None,
+            };
+            let config = c.config();
+            if config.kind != stored.kind()?
+                || config.params != stored.params()?
+                || config.tunables != stored.tunables()
+                || config.allow_gains_mismatch != stored.boolean(vr::ALLOW_GAINS_MISMATCH)
+            {
+                return Err(bad(
+                    "the controller's configuration differs from the stored parameters".into(),
+                ));
+            }
+        }
         // Everything parsed: assign.
         self.store = store;
         self.gains_file = gains_file;

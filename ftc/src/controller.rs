@@ -68,6 +68,23 @@ pub struct ControllerOutputs {
 }
 
 impl ControllerOutputs {
+    /// Every output is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.omega_cmd.as_slice(),
+            self.u.as_slice(),
+            self.fa_hat.as_slice(),
+            self.fs_hat.as_slice(),
+            self.x_hat.as_slice(),
+            self.delta.as_slice(),
+            &[self.rho_bar],
+            self.att_cmd.as_slice(),
+            self.x_ref.as_slice(),
+        ]
+        .iter()
+        .all(|part| part.iter().all(|v| v.is_finite()))
+    }
+
     /// What the controller shows before its first step: hover on every rotor, zeros elsewhere
     /// (SPEC §9).
     pub fn before_first_step(params: &PlantParams) -> Self {
@@ -105,9 +122,15 @@ pub enum ControllerError {
     Plant(#[from] octorotor::ParamError),
     #[error("communication step {0} s is not finite and > 0")]
     Step(f64),
+    #[error(
+        "communication step {0} s is longer than {max} s: it would need more than {n} RK4 substeps of at most 1 ms",
+        max = rk4::MAX_STEP,
+        n = rk4::MAX_SUBSTEPS
+    )]
+    StepTooLong(f64),
     #[error("input `{name}` = {value} is not finite")]
     Input { name: String, value: f64 },
-    #[error("the controller state became non-finite at t = {0} s")]
+    #[error("the controller state or outputs became non-finite at t = {0} s")]
     NonFinite(f64),
 }
 
@@ -272,6 +295,7 @@ impl Controller {
         if !(h.is_finite() && h > 0.0) {
             return Err(ControllerError::Step(h));
         }
+        let substeps = rk4::substeps(h, DT_MAX).ok_or(ControllerError::StepTooLong(h))?;
         for (i, v) in inputs.y.iter().enumerate() {
             if !v.is_finite() {
                 return Err(ControllerError::Input {
@@ -298,8 +322,9 @@ impl Controller {
             next.initialise(&inputs.y, &reference);
         }
         let (outputs, held) = next.control(&inputs.y, &reference);
-        next.integrate(t, h, &held);
-        if !next.state.iter().all(|v| v.is_finite()) {
+        next.integrate(t, h, substeps, &held);
+        // The outputs too: finite states can still overflow u (docs/reliability.md, F4).
+        if !(next.state.iter().all(|v| v.is_finite()) && outputs.is_finite()) {
             return Err(ControllerError::NonFinite(t + h));
         }
         let Dynamic {
@@ -475,6 +500,29 @@ impl Controller {
         r.f64s(o.att_cmd.as_mut_slice())?;
         r.f64s(o.x_ref.as_mut_slice())?;
         r.finish()?;
+        // What `step` can produce, and nothing else: a re-signed FMUstate could otherwise set a
+        // NaN state or command a negative rotor speed (docs/reliability.md, F8).
+        let finite = |xs: &[f64]| xs.iter().all(|v| v.is_finite());
+        if !(finite(c.state.as_slice()) && finite(c.x_hat_initial.as_slice()) && c.time.is_finite())
+        {
+            return Err(SnapshotError::Invalid(
+                "non-finite controller state or time",
+            ));
+        }
+        if !c.outputs.is_finite() {
+            return Err(SnapshotError::Invalid("non-finite controller output"));
+        }
+        let omega_max = c.config.params.omega_max;
+        if !c
+            .outputs
+            .omega_cmd
+            .iter()
+            .all(|w| (0.0..=omega_max).contains(w))
+        {
+            return Err(SnapshotError::Invalid(
+                "a rotor command outside [0, Omega_max]",
+            ));
+        }
         Ok(c)
     }
 }
@@ -812,9 +860,8 @@ impl<'a> Dynamic<'a> {
         ds
     }
 
-    /// RK4 over [t, t + h] in `ceil(h / 1 ms)` substeps with the held values.
-    fn integrate(&mut self, t: f64, h: f64, held: &Held) {
-        let n = rk4::substeps(h, DT_MAX);
+    /// RK4 over [t, t + h] in `n = ceil(h / 1 ms)` substeps with the held values.
+    fn integrate(&mut self, t: f64, h: f64, n: usize, held: &Held) {
         let dt = h / n as f64;
         for j in 0..n {
             let start = t + j as f64 * dt;
@@ -887,6 +934,12 @@ mod tests {
         assert!(err.to_string().contains("y[5]"), "{err}");
         assert!(c.step(1e-3, 0.0, &hover_inputs()).is_err());
         assert!(c.step(1e-3, -1e-3, &hover_inputs()).is_err());
+        for h in [1e3, 1e300, f64::MAX] {
+            assert_eq!(
+                c.step(1e-3, h, &hover_inputs()).unwrap_err(),
+                ControllerError::StepTooLong(h)
+            );
+        }
         assert_eq!(c.save(), before);
     }
 

@@ -9,7 +9,12 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::Path;
 
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, RotorMap};
+
+/// The fastest motor lag the plant integrates: half of the largest RK4 substep, so that
+/// dt / τ ≤ 2, inside RK4's stability interval (−2.78, 0] where its step factor is positive
+/// (no overshoot).
+pub const MIN_TAU_MOTOR: f64 = 0.5 * crate::rk4::DT_MAX;
 
 /// Physical parameters of the plant. Every one is a parameter of the plant FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -77,6 +82,11 @@ pub enum ParamError {
         value: f64,
         reason: &'static str,
     },
+    /// b, d and l are each valid but give a rotor map that floating point cannot invert.
+    #[error(
+        "plant parameters b = {b}, d = {d}, l = {l} give a rotor map B_Ω that is singular in floating point (B_Ω B_Ωᵀ cannot be inverted, or its inverse is not finite)"
+    )]
+    RotorMap { b: f64, d: f64, l: f64 },
     /// The file could not be read or parsed (unknown field, missing field, wrong type…).
     #[error("plant file {path}: {message}")]
     File { path: String, message: String },
@@ -127,11 +137,31 @@ impl PlantParams {
                 });
             }
         }
+        // The motor lag is integrated with the body in RK4 substeps of up to 1 ms: a lag faster
+        // than half a substep leaves RK4's stability region (tau_motor = 0.35 ms commanded
+        // Omega_actual = -1.7e7 rad/s, 0.1 ms overflowed: docs/reliability.md, F9).
+        if self.tau_motor > 0.0 && self.tau_motor < MIN_TAU_MOTOR {
+            return Err(ParamError::Invalid {
+                field: "tau_motor",
+                value: self.tau_motor,
+                reason: "must be 0 (an ideal motor) or >= 0.0005 s: RK4 substeps of up to 1 ms are unstable for a faster lag",
+            });
+        }
         if self.omega_max <= self.hover_speed() {
             return Err(ParamError::Invalid {
                 field: "Omega_max",
                 value: self.omega_max,
                 reason: "must exceed the hover speed sqrt(m g / (8 b))",
+            });
+        }
+        // (49) has full row rank for any b, d, l > 0, but its Gram matrix holds b², (b l)², d²,
+        // which underflow or overflow for extreme values (l = 1e-300 made RotorMap::new panic:
+        // docs/reliability.md, F2).
+        if RotorMap::try_new(self).is_none() {
+            return Err(ParamError::RotorMap {
+                b: self.b,
+                d: self.d,
+                l: self.l,
             });
         }
         Ok(())
@@ -220,6 +250,42 @@ impl PlantParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_motor_lag_faster_than_half_a_substep_is_refused() {
+        let with = |tau_motor| PlantParams {
+            tau_motor,
+            ..Default::default()
+        };
+        for tau in [1e-300, 1e-6, 3.5e-4, MIN_TAU_MOTOR * (1.0 - 1e-12)] {
+            let e = with(tau).validate().unwrap_err().to_string();
+            assert!(
+                e.contains("tau_motor") && e.contains("0.0005 s"),
+                "{tau}: {e}"
+            );
+        }
+        for tau in [0.0, MIN_TAU_MOTOR, 0.02] {
+            assert_eq!(with(tau).validate(), Ok(()), "{tau}");
+        }
+    }
+
+    #[test]
+    fn extreme_rotor_coefficients_are_refused_instead_of_a_singular_rotor_map() {
+        for (b, d, l) in [
+            (1e-5, 3e-7, 1e-300),
+            (1e-5, 1e-300, 0.4),
+            (1e-5, 1e200, 0.4),
+        ] {
+            let p = PlantParams {
+                b,
+                d,
+                l,
+                ..Default::default()
+            };
+            assert_eq!(p.validate(), Err(ParamError::RotorMap { b, d, l }));
+            assert!(RotorMap::try_new(&p).is_none());
+        }
+    }
 
     #[test]
     fn defaults_are_valid_and_hover_is_448_rad_s() {

@@ -25,6 +25,12 @@ pub enum PlantError {
     InitialState { index: usize, value: f64 },
     #[error("communication step {0} s is not finite and > 0")]
     Step(f64),
+    #[error(
+        "communication step {0} s is longer than {max} s: it would need more than {n} RK4 substeps of at most 1 ms",
+        max = rk4::MAX_STEP,
+        n = rk4::MAX_SUBSTEPS
+    )]
+    StepTooLong(f64),
     #[error("the plant state became non-finite at t = {0} s")]
     NonFinite(f64),
 }
@@ -139,7 +145,7 @@ impl Plant {
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::Step(h));
         }
-        let n = rk4::substeps(h, DT_MAX);
+        let n = rk4::substeps(h, DT_MAX).ok_or(PlantError::StepTooLong(h))?;
         let dt = h / n as f64;
         let mut full = Full::zeros();
         full.fixed_rows_mut::<STATES>(0).copy_from(&self.state);
@@ -326,6 +332,24 @@ impl Plant {
         plant.sample = r.u64()?;
         plant.substep = r.u64()?;
         r.finish()?;
+        // What `new` and `step` can produce, and nothing else: a re-signed FMUstate could
+        // otherwise restore a NaN state or a negative rotor speed (docs/reliability.md, F8).
+        let finite = |xs: &[f64]| xs.iter().all(|v| v.is_finite());
+        if !(finite(plant.state.as_slice())
+            && finite(plant.gust.as_slice())
+            && plant.time.is_finite())
+        {
+            return Err(SnapshotError::Invalid("non-finite state, gust or time"));
+        }
+        let speed = |w: &f64| (0.0..=params.omega_max).contains(w);
+        if !(plant.motor.iter().all(speed) && plant.command.iter().all(speed)) {
+            return Err(SnapshotError::Invalid(
+                "a rotor speed outside [0, Omega_max]",
+            ));
+        }
+        if params.tau_motor == 0.0 && plant.motor != plant.command {
+            return Err(SnapshotError::Invalid("an ideal motor not at its command"));
+        }
         Ok(plant)
     }
 }
@@ -520,10 +544,37 @@ mod tests {
     }
 
     #[test]
+    fn a_snapshot_holding_what_no_step_produces_is_refused() {
+        let plant = hover_plant(FaultConfig::default());
+        let saved = plant.save();
+        // The state follows the parameters, the faults and the seed: 4 + 4 + 12 + 1 + 4·4·8 …
+        // find it instead, from the hover command (the motor and the command: 16 values).
+        let hover = plant.params().hover_speed().to_le_bytes();
+        let at: Vec<usize> = (0..saved.len() - 8)
+            .filter(|&i| saved[i..i + 8] == hover)
+            .collect();
+        assert_eq!(at.len(), 16, "motor and command");
+        for (k, bad) in [(0, -1.0), (0, 801.0), (0, f64::NAN), (8, 450.0)] {
+            let mut b = saved.clone();
+            b[at[k]..at[k] + 8].copy_from_slice(&f64::to_le_bytes(bad));
+            assert!(Plant::restore(&b).is_err(), "speed {k} = {bad}");
+        }
+        let state_at = at[0] - 8 * STATES;
+        let mut b = saved.clone();
+        b[state_at..state_at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
+        assert!(Plant::restore(&b).is_err(), "NaN x");
+    }
+
+    #[test]
     fn bad_step_and_initial_state_are_rejected() {
         let mut plant = hover_plant(FaultConfig::default());
         assert_eq!(plant.step(0.0, 0.0), Err(PlantError::Step(0.0)));
         assert!(plant.step(0.0, f64::NAN).is_err());
+        let before = plant.clone();
+        for h in [1e3, 1e300, f64::MAX] {
+            assert_eq!(plant.step(0.0, h), Err(PlantError::StepTooLong(h)));
+        }
+        assert_eq!(plant, before, "a refused step changes nothing");
         let mut x0 = State::zeros();
         x0[4] = f64::INFINITY;
         let err = Plant::new(PlantParams::default(), FaultConfig::default(), x0, 0.0).unwrap_err();
