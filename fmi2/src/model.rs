@@ -201,10 +201,13 @@ pub trait CoSimModel: Sized + Send + 'static {
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError>;
     /// `fmi2GetReal` of many values at once, when the model can answer them all faster than
     /// one [`get_real`](Self::get_real) call each (its outputs, read by a master every step).
-    /// The layer has already checked that every `vrs[i]` is a Real of the table. Return
-    /// `Ok(false)` (the default) to have the layer read each value through `get_real` instead —
-    /// also when only some of them are the model's to answer (the independent variable, a
-    /// parameter): whatever was written to `out` is then overwritten.
+    /// The layer calls it before it checks the value references (the per-step case pays no
+    /// lookups), so answer `Ok(true)` only when every `vrs[i]` is a Real variable of the table
+    /// the model answers itself, and never fail on an unknown one. Return `Ok(false)` (the
+    /// default) to have the layer check the references and read each value through `get_real`
+    /// instead — also when only some of them are the model's to answer (the independent
+    /// variable, a parameter, an unknown reference): whatever was written to `out` is then
+    /// overwritten or, on an error, undefined as FMI allows.
     fn get_reals(&self, _vrs: &[u32], _out: &mut [f64]) -> Result<bool, ModelError> {
         Ok(false)
     }

@@ -275,30 +275,41 @@ impl CoSimModel for PlantFmu {
     fn do_step(&mut self, t: f64, h: f64, _log: &mut Log) -> Result<StepOutcome, ModelError> {
         let plant = self
             .plant
-            .as_ref()
+            .as_mut()
             .ok_or_else(|| ModelError::failed("the plant is not initialised"))?;
-        // Step a copy (a fixed-size value, no allocation) so that a failure leaves the
-        // instance exactly as it was.
-        let mut next = plant.clone();
-        next.set_rotor_commands(&PerRotor::from(self.store.reals::<8>(vr::OMEGA)));
-        next.step(t, h).map_err(|e| match e {
-            // The copy diverged, the instance did not: fmi2Discard at t (docs/reliability.md, F3).
+        // Step in place from a checkpoint of what a step changes, so that a failure leaves the
+        // instance exactly as it was (copying the whole plant every step cost ~5 % of a
+        // closed-loop step: docs/performance.md).
+        let before = plant.checkpoint();
+        plant.set_rotor_commands(&PerRotor::from(self.store.reals::<8>(vr::OMEGA)));
+        let outcome = plant.step(t, h).map_err(|e| match e {
+            // The step diverged; rolled back below: fmi2Discard at t (docs/reliability.md, F3).
             PlantError::NonFinite(_) => ModelError::discard(format!(
                 "{e}: the inputs and parameters drive the plant beyond what f64 represents"
             )),
             other => ModelError::invalid(other.to_string()),
-        })?;
-        let outputs = next.outputs();
-        if let Some((name, x)) = non_finite_output(&outputs) {
-            return Err(ModelError::discard(format!(
-                "the output `{name}` would be {x} at t = {}: the sensor faults or the state are \
-                 beyond what f64 represents",
-                t + h
-            )));
+        });
+        let outcome = outcome.and_then(|()| {
+            let outputs = plant.outputs();
+            match non_finite_output(&outputs) {
+                Some((name, x)) => Err(ModelError::discard(format!(
+                    "the output `{name}` would be {x} at t = {}: the sensor faults or the state are \
+                     beyond what f64 represents",
+                    t + h
+                ))),
+                None => Ok(outputs),
+            }
+        });
+        match outcome {
+            Ok(outputs) => {
+                self.outputs = outputs;
+                Ok(StepOutcome::Complete)
+            }
+            Err(e) => {
+                plant.rollback(&before);
+                Err(e)
+            }
         }
-        self.outputs = outputs;
-        self.plant = Some(next);
-        Ok(StepOutcome::Complete)
     }
 
     fn outputs_finite(&self) -> Option<bool> {

@@ -70,6 +70,21 @@ pub struct Plant {
     substep: u64,
 }
 
+/// Everything a step or a rotor command changes, and nothing else: what
+/// [`Plant::checkpoint`] saves, so that a caller that must leave a plant unchanged when a step
+/// fails (the FMU's `fmi2DoStep`) restores a few hundred bytes instead of copying the whole
+/// plant (parameters, faults, rotor map) every step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Checkpoint {
+    state: State,
+    motor: PerRotor,
+    command: PerRotor,
+    gust: Vector3<f64>,
+    time: f64,
+    sample: u64,
+    substep: u64,
+}
+
 const SNAPSHOT_TAG: [u8; 4] = *b"OCTP";
 const SNAPSHOT_VERSION: u32 = 1;
 
@@ -132,6 +147,30 @@ impl Plant {
         if self.params.tau_motor == 0.0 {
             self.motor = self.command;
         }
+    }
+
+    /// The part of the plant that [`Plant::set_rotor_commands`] and [`Plant::step`] change.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            state: self.state,
+            motor: self.motor,
+            command: self.command,
+            gust: self.gust,
+            time: self.time,
+            sample: self.sample,
+            substep: self.substep,
+        }
+    }
+
+    /// Back to `saved`, taken from this plant by [`Plant::checkpoint`].
+    pub fn rollback(&mut self, saved: &Checkpoint) {
+        self.state = saved.state;
+        self.motor = saved.motor;
+        self.command = saved.command;
+        self.gust = saved.gust;
+        self.time = saved.time;
+        self.sample = saved.sample;
+        self.substep = saved.substep;
     }
 
     /// The clamped command currently held.
@@ -367,6 +406,32 @@ mod tests {
         for k in 0..steps {
             plant.step(k as f64 * h, h).unwrap();
         }
+    }
+
+    /// A rollback to a checkpoint restores everything a command and a step changed: the plant
+    /// equals its own earlier clone, and stepping on gives what it gave the first time.
+    #[test]
+    fn rollback_undoes_a_command_and_a_step() {
+        let faults = FaultConfig {
+            gust_std: [0.5; 3],
+            noise_seed: 3,
+            ..FaultConfig::default()
+        };
+        let mut plant = hover_plant(faults);
+        run(&mut plant, 1e-3, 100);
+        let earlier = plant.clone();
+        let saved = plant.checkpoint();
+        plant.set_rotor_commands(&PerRotor::from_element(600.0));
+        plant.step(0.1, 2.5e-3).unwrap();
+        assert_ne!(plant, earlier);
+        plant.rollback(&saved);
+        assert_eq!(plant, earlier);
+        let mut again = earlier.clone();
+        for p in [&mut plant, &mut again] {
+            p.set_rotor_commands(&PerRotor::from_element(600.0));
+            p.step(0.1, 2.5e-3).unwrap();
+        }
+        assert_eq!(plant, again);
     }
 
     #[test]
