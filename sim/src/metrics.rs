@@ -108,16 +108,44 @@ pub struct Metrics {
     pub envelope_ok: bool,
 }
 
-fn rms(values: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
-    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+/// One step of the largest |v|: a NaN sample makes it NaN (until a later sample is larger,
+/// as `f64::max` ignores NaN — kept so results stay as they were).
+fn max_abs_step(m: f64, v: f64) -> f64 {
+    if v.is_nan() { f64::NAN } else { m.max(v.abs()) }
 }
 
 fn max_abs(values: impl Iterator<Item = f64>) -> f64 {
-    values.fold(
-        0.0f64,
-        |m, v| if v.is_nan() { f64::NAN } else { m.max(v.abs()) },
-    )
+    values.fold(0.0f64, max_abs_step)
+}
+
+/// Running sums of the tracking errors over one set of samples (the whole run, or t ≥ 5.5 s).
+#[derive(Default)]
+struct ErrorSums {
+    n: usize,
+    square: [f64; 6],
+    largest: [f64; 6],
+    filtered_square: [f64; 4],
+}
+
+impl ErrorSums {
+    fn add(&mut self, s: &Sample) {
+        self.n += 1;
+        for (i, e) in errors(s).into_iter().enumerate() {
+            self.square[i] += e * e;
+            self.largest[i] = max_abs_step(self.largest[i], e);
+        }
+        for (i, e) in filtered_errors(s).into_iter().enumerate() {
+            self.filtered_square[i] += e * e;
+        }
+    }
+
+    fn rms(&self, square: f64) -> f64 {
+        if self.n == 0 {
+            0.0
+        } else {
+            (square / self.n as f64).sqrt()
+        }
+    }
 }
 
 /// Tracking errors of one sample: x, y, z, φ, θ, ψ.
@@ -191,40 +219,70 @@ pub fn compute(
 ) -> Metrics {
     let samples = &trace.samples;
     let h = trace.step;
-    let after: Vec<&Sample> = samples
-        .iter()
-        .filter(|s| s.t >= AFTER_FAULT - 1e-9)
-        .collect();
-    let all: Vec<&Sample> = samples.iter().collect();
-    let error_rms = |set: &[&Sample], i: usize| rms(set.iter().map(|s| errors(s)[i]));
-    let error_max = |set: &[&Sample], i: usize| max_abs(set.iter().map(|s| errors(s)[i]));
-    let filtered_rms = |set: &[&Sample], i: usize| rms(set.iter().map(|s| filtered_errors(s)[i]));
-
-    let finite = samples.iter().all(|s| {
-        s.plant
-            .x_true
+    let omega_max = params.omega_max;
+    let saturated = |s: &Sample| {
+        s.controller
+            .omega_cmd
             .iter()
-            .chain(s.plant.y.iter())
-            .all(|v| v.is_finite())
+            .any(|&w| w <= 1e-9 * omega_max || w >= omega_max * (1.0 - 1e-9))
+    };
+
+    // One pass over the samples for every sum and extreme: a run's samples are ~25 MB, and a
+    // pass per figure made the metrics a fifth of a sweep run's time (docs/performance.md).
+    // Each accumulator still sums in sample order, so the figures are what a pass each gave.
+    let mut all = ErrorSums::default();
+    let mut after = ErrorSums::default();
+    let mut estimate_square = [0.0; 8];
+    let mut largest_fault = [0.0f64; 8];
+    let (mut finite, mut bounded) = (true, true);
+    let mut saturated_samples = 0usize;
+    let (mut effort, mut variation, mut max_rotor_speed) = (0.0, 0.0, 0.0f64);
+    let mut previous: Option<&Sample> = None;
+    for s in samples {
+        all.add(s);
+        if s.t >= AFTER_FAULT - 1e-9 {
+            after.add(s);
+            for (i, e) in estimate_errors(s).into_iter().enumerate() {
+                estimate_square[i] += e * e;
+            }
+        }
+        for (i, f) in true_faults(s).into_iter().enumerate() {
+            largest_fault[i] = max_abs_step(largest_fault[i], f);
+        }
+        let x = &s.plant.x_true;
+        finite &= x.iter().chain(s.plant.y.iter()).all(|v| v.is_finite())
             && s.controller
                 .u
                 .iter()
                 .chain(s.controller.omega_cmd.iter())
-                .all(|v| v.is_finite())
-    });
-    let bounded = samples.iter().all(|s| {
-        let x = &s.plant.x_true;
-        (x[2] - s.reference[2]).abs() < 5.0
+                .all(|v| v.is_finite());
+        bounded &= (x[2] - s.reference[2]).abs() < 5.0
             && x[3].abs() < std::f64::consts::FRAC_PI_2
-            && x[4].abs() < std::f64::consts::FRAC_PI_2
-    });
+            && x[4].abs() < std::f64::consts::FRAC_PI_2;
+        saturated_samples += usize::from(saturated(s));
+        effort += s.controller.u.norm_squared();
+        if let Some(p) = previous {
+            variation += (s.controller.u - p.controller.u).abs().sum();
+        }
+        previous = Some(s);
+        max_rotor_speed = s
+            .controller
+            .omega_cmd
+            .iter()
+            .copied()
+            .fold(max_rotor_speed, f64::max);
+    }
     let stable = finite && bounded && trace.termination == Termination::Completed;
 
     let fault_estimate_rms = FaultChannels::from_array(std::array::from_fn(|i| {
-        rms(after.iter().map(|s| estimate_errors(s)[i]))
+        if after.n == 0 {
+            0.0
+        } else {
+            (estimate_square[i] / after.n as f64).sqrt()
+        }
     }));
     let settle = std::array::from_fn(|i| {
-        let largest = max_abs(samples.iter().map(|s| true_faults(s)[i]));
+        let largest = largest_fault[i];
         if largest == 0.0 || samples.is_empty() {
             return None;
         }
@@ -242,28 +300,9 @@ pub fn compute(
         Some((settled_at - fault_time.unwrap_or(0.0)).max(0.0))
     });
 
-    let omega_max = params.omega_max;
-    let saturated = |s: &Sample| {
-        s.controller
-            .omega_cmd
-            .iter()
-            .any(|&w| w <= 1e-9 * omega_max || w >= omega_max * (1.0 - 1e-9))
-    };
-    let saturation_time = samples.iter().filter(|s| saturated(s)).count() as f64 * h;
-    let effort = samples
-        .iter()
-        .map(|s| s.controller.u.norm_squared())
-        .sum::<f64>()
-        * h;
-    let variation: f64 = samples
-        .windows(2)
-        .map(|w| (w[1].controller.u - w[0].controller.u).abs().sum())
-        .sum();
+    let saturation_time = saturated_samples as f64 * h;
+    let effort = effort * h;
     let span = (samples.len().max(2) - 1) as f64 * h;
-    let max_rotor_speed = samples
-        .iter()
-        .flat_map(|s| s.controller.omega_cmd.iter().copied())
-        .fold(0.0f64, f64::max);
 
     let thrust_ratio = |s: &Sample| (s.controller.u[0] + params.g) / params.g;
     let env = EnvelopeMaxima {
@@ -293,12 +332,12 @@ pub fn compute(
 
     Metrics {
         stable,
-        rms: axes(|i| error_rms(&all, i)),
-        rms_after_fault: axes(|i| error_rms(&after, i)),
-        max_error: axes(|i| error_max(&all, i)),
-        max_error_after_fault: axes(|i| error_max(&after, i)),
-        rms_filtered: inner_axes(|i| filtered_rms(&all, i)),
-        rms_filtered_after_fault: inner_axes(|i| filtered_rms(&after, i)),
+        rms: axes(|i| all.rms(all.square[i])),
+        rms_after_fault: axes(|i| after.rms(after.square[i])),
+        max_error: axes(|i| all.largest[i]),
+        max_error_after_fault: axes(|i| after.largest[i]),
+        rms_filtered: inner_axes(|i| all.rms(all.filtered_square[i])),
+        rms_filtered_after_fault: inner_axes(|i| after.rms(after.filtered_square[i])),
         fault_estimate_rms,
         fault_estimate_settle_time: FaultChannels::from_array(settle),
         max_rotor_speed,

@@ -55,6 +55,25 @@ pub fn committed_model_description(root: &Path, model_identifier: &str) -> PathB
         .join(format!("{model_identifier}.xml"))
 }
 
+/// A copy of `binary` in `dir` without its debug sections (the release profile's line tables,
+/// kept for the workspace's own binaries): the shipped `.so` is ~6× smaller, so an FMU unzips
+/// faster in every master (docs/performance.md). Symbols stay, for profilers and backtraces.
+fn stripped_copy(binary: &Path, dir: &Path) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let copy = dir.join(binary.file_name().context("a binary has a file name")?);
+    let status = Command::new("strip")
+        .arg("--strip-debug")
+        .arg("-o")
+        .arg(&copy)
+        .arg(binary)
+        .status()
+        .context("cannot run `strip` (binutils; `cargo xtask test` installs it)")?;
+    if !status.success() {
+        bail!("strip --strip-debug {} failed", binary.display());
+    }
+    Ok(copy)
+}
+
 /// Builds and packages both FMUs; returns the `.fmu` paths.
 pub fn run(root: &Path, update_model_descriptions: bool) -> Result<Vec<PathBuf>> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
@@ -109,8 +128,9 @@ pub fn run(root: &Path, update_model_descriptions: bool) -> Result<Vec<PathBuf>>
             .collect();
         let prose = std::fs::read_to_string(root.join(fmu.prose))
             .with_context(|| format!("reading {}", fmu.prose))?;
+        let shipped = stripped_copy(&binary, &target.join("fmu-binaries"))?;
         let out = out_dir.join(format!("{}.fmu", fmu.model_identifier));
-        fmi2::package::package_binary(&binary, &resources, &prose, &out)
+        fmi2::package::package_binary(&shipped, &resources, &prose, &out)
             .with_context(|| format!("packaging {}", out.display()))?;
         println!("wrote {} (GUID {})", out.display(), texts.guid);
         written.push(out);
