@@ -291,7 +291,9 @@ impl CoSimModel for PlantFmu {
         });
         let outcome = outcome.and_then(|()| {
             let outputs = plant.outputs();
-            match non_finite_output(&outputs) {
+            // The cheap check every step; the search by name only when it fails (walking the
+            // variable table every step cost ~2 000 instructions, docs/performance.md).
+            match (!finite(&outputs)).then(|| non_finite_output(&outputs)).flatten() {
                 Some((name, x)) => Err(ModelError::discard(format!(
                     "the output `{name}` would be {x} at t = {}: the sensor faults or the state are \
                      beyond what f64 represents",
