@@ -143,6 +143,10 @@ struct RunArgs {
     /// Length of the run (s)
     #[arg(long, default_value_t = sim::scenario::DURATION)]
     duration: f64,
+    /// Write every Nth communication point to trace.csv (1: all of them, 25 000 rows for
+    /// 25 s; 0: no trace.csv, metrics.json only). The metrics always use every point.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    trace_every: usize,
 }
 
 fn main() -> ExitCode {
@@ -228,7 +232,13 @@ fn run(args: RunArgs) -> Result<()> {
     let gains = GainsInfo::resolve(&fmus, spec.gains_file.as_ref())?;
     let out = OutputDir::create(&args.out, args.force)?;
     let evaluated = evaluate(&fmus, &spec, &gains)?;
-    output::write_trace_csv(&out.path().join("trace.csv"), &evaluated.trace)?;
+    if args.trace_every > 0 {
+        output::write_trace_csv(
+            &out.path().join("trace.csv"),
+            &evaluated.trace,
+            args.trace_every,
+        )?;
+    }
     let json = MetricsJson {
         scenario: scenario.name(),
         controller: controller.name(),

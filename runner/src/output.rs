@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use serde::Serialize;
-use sim::{Metrics, Termination, Trace};
+use sim::{Metrics, Sample, Termination, Trace};
 use tempfile::TempDir;
 
 /// A directory being written, renamed to its final path by [`OutputDir::commit`].
@@ -116,17 +116,18 @@ fn push_number(line: &mut String, buffer: &mut ryu::Buffer, v: f64) {
     line.push_str(buffer.format(v));
 }
 
-/// Writes a trace as CSV; numbers in shortest round-trip form (the run's exact values). Rows
-/// are formatted in parallel chunks and written in order.
-pub fn write_trace_csv(path: &Path, trace: &Trace) -> Result<()> {
+/// Writes every `every`-th sample of a trace (the first included) as CSV; numbers in shortest
+/// round-trip form (the run's exact values). Rows are formatted in parallel chunks and written
+/// in order.
+pub fn write_trace_csv(path: &Path, trace: &Trace, every: usize) -> Result<()> {
     use rayon::prelude::*;
     let file =
         std::fs::File::create(path).with_context(|| format!("writing {}", path.display()))?;
     let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
     let columns = trace_columns();
     writeln!(out, "{}", columns.join(","))?;
-    let chunks: Vec<String> = trace
-        .samples
+    let rows: Vec<&Sample> = trace.samples.iter().step_by(every.max(1)).collect();
+    let chunks: Vec<String> = rows
         .par_chunks(2048)
         .map(|chunk| {
             let mut values = Vec::with_capacity(columns.len());

@@ -8,6 +8,47 @@ use ftc::{ControllerKind, Gains};
 use serde_json::Value;
 use sim::{Scenario, SimConfig};
 
+/// `--trace-every N` keeps rows 0, N, 2N, … of the full trace and leaves the metrics alone;
+/// `--trace-every 0` writes no trace.csv.
+#[test]
+fn trace_every_thins_the_trace_and_not_the_metrics() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |name: &str, every: &str| {
+        let out = tmp.path().join(name);
+        let o = octoftc(&[
+            "run",
+            "--scenario",
+            "actuator",
+            "--controller",
+            "ftc2",
+            "--duration",
+            "1",
+            "--trace-every",
+            every,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        out
+    };
+    let (full, thin, none) = (run("full", "1"), run("thin", "7"), run("none", "0"));
+    assert_eq!(entries(&none), ["metrics.json"]);
+    let read = |dir: &std::path::Path, file: &str| std::fs::read_to_string(dir.join(file)).unwrap();
+    let full_rows: Vec<String> = read(&full, "trace.csv").lines().map(String::from).collect();
+    let thin_rows: Vec<String> = read(&thin, "trace.csv").lines().map(String::from).collect();
+    assert_eq!(full_rows.len(), 1001);
+    let mut want = vec![full_rows[0].clone()];
+    want.extend(full_rows[1..].iter().step_by(7).cloned());
+    assert_eq!(thin_rows, want);
+    let metrics = |dir: &std::path::Path| {
+        let mut v: Value = serde_json::from_str(&read(dir, "metrics.json")).unwrap();
+        v.as_object_mut().unwrap().remove("run");
+        v
+    };
+    assert_eq!(metrics(&thin), metrics(&full));
+    assert_eq!(metrics(&none), metrics(&full));
+}
+
 #[test]
 fn run_writes_the_trace_and_the_metrics_of_the_native_loop() {
     let tmp = tempfile::tempdir().unwrap();
