@@ -9,7 +9,8 @@ tests/requirements.txt):
     .venv/bin/python bench/runner.py [--runs 5] [--sweep-runs 1000]
 
 Every side runs `actuator_sensor` with the proposed controller, h = 1 ms, 25 s:
-- octoftc run: the whole process (unzip both FMUs, 25 000 steps, metrics, a 41 MB trace.csv);
+- octoftc run: the whole process (unzip both FMUs, 25 000 steps, metrics, a 41 MB trace.csv),
+  and the same with --trace-every 0 (metrics.json only, the signals recorded in memory);
 - fmpy FMU2Slave: extract, instantiate, initialize, 25 000 Gauss–Seidel steps with
   preallocated ctypes arrays recording every output (as tests/harness.ClosedLoop), free;
 - fmpy SSP: simulate_ssp with resources/actuator_sensor.ssv (fmpy's own Jacobi loop, one
@@ -39,10 +40,11 @@ def uptime():
     return subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
 
 
-def octoftc_run(out, duration=25.0):
+def octoftc_run(out, duration=25.0, trace_every=1):
     t = time.perf_counter()
     subprocess.run([OCTOFTC, "run", "--scenario", SCENARIO, "--controller", "proposed",
-                    "--out", out, "--force", "--duration", repr(duration)],
+                    "--out", out, "--force", "--duration", repr(duration),
+                    "--trace-every", str(trace_every)],
                    check=True, capture_output=True)
     return time.perf_counter() - t
 
@@ -97,10 +99,11 @@ def main():
     out = os.path.join(tempfile.mkdtemp(), "run")
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}")
     print(f"before: {uptime()}")
-    ours, ours_fixed, loops, ssps, ssps_fixed = [], [], [], [], []
+    ours, ours_fixed, loops, ssps, ssps_fixed, untraced = [], [], [], [], [], []
     octoftc_run(out)  # warm the page cache
     for _ in range(args.runs):
         ours.append(octoftc_run(out))
+        untraced.append(octoftc_run(out, trace_every=0))
         ours_fixed.append(octoftc_run(out, 0.001))
         loops.append(fmpy_loop(parameters))
         ssps.append(fmpy_ssp(ssp))
@@ -108,13 +111,16 @@ def main():
     print(f"after the runs: {uptime()}")
     med = statistics.median
     o, lt, ll, s = med(ours), med(x for x, _ in loops), med(y for _, y in loops), med(ssps)
-    of, sf = med(ours_fixed), med(ssps_fixed)
+    of, sf, ou = med(ours_fixed), med(ssps_fixed), med(untraced)
     print(f"medians of {args.runs} interleaved runs ({SCENARIO} × proposed, 25 s at 1 ms):")
     print(f"  octoftc run (process, trace.csv written)   {o:8.3f} s")
+    print(f"  octoftc run --trace-every 0 (metrics only) {ou:8.3f} s")
     print(f"  octoftc run of one step (fixed costs)      {of:8.3f} s")
     print(f"  fmpy FMU2Slave loop, extract to free       {lt:8.3f} s   ratio {lt / o:6.1f}×")
     print(f"  fmpy FMU2Slave loop, the 25 000 steps only {ll:8.3f} s   ratio {ll / (o - of):6.1f}× against octoftc's run − fixed")
     print(f"  fmpy simulate_ssp                          {s:8.3f} s   ratio {s / o:6.1f}×")
+    print(f"  fmpy simulate_ssp against --trace-every 0  {s:8.3f} s   ratio {s / ou:6.1f}×"
+          " (neither writes a file; fmpy records 72 signals in memory)")
     print(f"  fmpy simulate_ssp of one step (fixed)      {sf:8.3f} s")
     print(f"  stepping only (25 s − one step): simulate_ssp {s - sf:.3f} s against octoftc "
           f"{o - of:.3f} s (with metrics and trace.csv): ratio {(s - sf) / (o - of):.1f}×")
