@@ -218,17 +218,24 @@ fn finite(o: &ControllerOutputs) -> bool {
 
 #[inline]
 fn output(o: &ControllerOutputs, vr: u32) -> Option<f64> {
-    let i = (vr % 100) as usize;
-    match vr - vr % 100 {
-        vr::OMEGA_CMD => o.omega_cmd.get(i).copied(),
-        vr::U => o.u.get(i).copied(),
-        vr::FA_HAT => o.fa_hat.get(i).copied(),
-        vr::FS_HAT => o.fs_hat.get(i).copied(),
-        vr::X_HAT => o.x_hat.get(i).copied(),
-        vr::DELTA => o.delta.get(i).copied(),
-        vr::RHO_BAR if i == 0 => Some(o.rho_bar),
-        vr::ATT_CMD => o.att_cmd.get(i).copied(),
-        vr::X_REF => o.x_ref.get(i).copied(),
+    output_block(o, vr - vr % 100)?
+        .get((vr % 100) as usize)
+        .copied()
+}
+
+/// The outputs of one value-reference group (`100 · group`), as a slice indexed by `vr % 100`.
+#[inline]
+fn output_block(o: &ControllerOutputs, group: u32) -> Option<&[f64]> {
+    match group {
+        vr::OMEGA_CMD => Some(o.omega_cmd.as_slice()),
+        vr::U => Some(o.u.as_slice()),
+        vr::FA_HAT => Some(o.fa_hat.as_slice()),
+        vr::FS_HAT => Some(o.fs_hat.as_slice()),
+        vr::X_HAT => Some(o.x_hat.as_slice()),
+        vr::DELTA => Some(o.delta.as_slice()),
+        vr::RHO_BAR => Some(std::slice::from_ref(&o.rho_bar)),
+        vr::ATT_CMD => Some(o.att_cmd.as_slice()),
+        vr::X_REF => Some(o.x_ref.as_slice()),
         _ => None,
     }
 }
@@ -289,10 +296,20 @@ impl CoSimModel for ControllerFmu {
             return Ok(false);
         };
         let outputs = c.outputs();
+        // A master reads whole vectors in order: the group's block is looked up once per run
+        // of references into it, not once per value.
+        let mut block: (u32, &[f64]) = (u32::MAX, &[]);
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            match output(outputs, vr) {
-                Some(x) => *o = x,
-                // An input, a parameter or the time: the layer reads value by value.
+            let group = vr - vr % 100;
+            if group != block.0 {
+                match output_block(outputs, group) {
+                    Some(b) => block = (group, b),
+                    // An input, a parameter or the time: the layer reads value by value.
+                    None => return Ok(false),
+                }
+            }
+            match block.1.get((vr % 100) as usize) {
+                Some(&x) => *o = x,
                 None => return Ok(false),
             }
         }

@@ -162,14 +162,21 @@ fn finite(o: &PlantOutputs) -> bool {
 
 #[inline]
 fn output(o: &PlantOutputs, vr: u32) -> Option<f64> {
-    let i = (vr % 100) as usize;
-    match vr - vr % 100 {
-        vr::Y => o.y.get(i).copied(),
-        vr::X_TRUE => o.x_true.get(i).copied(),
-        vr::FA_TRUE => o.fa_true.get(i).copied(),
-        vr::FS_TRUE => o.fs_true.get(i).copied(),
-        vr::OMEGA_ACTUAL => o.omega_actual.get(i).copied(),
-        vr::OMEGA_D if i == 0 => Some(o.omega_d),
+    output_block(o, vr - vr % 100)?
+        .get((vr % 100) as usize)
+        .copied()
+}
+
+/// The outputs of one value-reference group (`100 · group`), as a slice indexed by `vr % 100`.
+#[inline]
+fn output_block(o: &PlantOutputs, group: u32) -> Option<&[f64]> {
+    match group {
+        vr::Y => Some(o.y.as_slice()),
+        vr::X_TRUE => Some(o.x_true.as_slice()),
+        vr::FA_TRUE => Some(o.fa_true.as_slice()),
+        vr::FS_TRUE => Some(o.fs_true.as_slice()),
+        vr::OMEGA_ACTUAL => Some(o.omega_actual.as_slice()),
+        vr::OMEGA_D => Some(std::slice::from_ref(&o.omega_d)),
         _ => None,
     }
 }
@@ -222,10 +229,20 @@ impl CoSimModel for PlantFmu {
         if self.plant.is_none() {
             return Ok(false);
         }
+        // A master reads whole vectors in order: the group's block is looked up once per run
+        // of references into it, not once per value.
+        let mut block: (u32, &[f64]) = (u32::MAX, &[]);
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            match output(&self.outputs, vr) {
-                Some(x) => *o = x,
-                // A parameter or the time: the layer reads value by value.
+            let group = vr - vr % 100;
+            if group != block.0 {
+                match output_block(&self.outputs, group) {
+                    Some(b) => block = (group, b),
+                    // A parameter or the time: the layer reads value by value.
+                    None => return Ok(false),
+                }
+            }
+            match block.1.get((vr % 100) as usize) {
+                Some(&x) => *o = x,
                 None => return Ok(false),
             }
         }

@@ -169,15 +169,18 @@ fn filtered_errors(s: &Sample) -> [f64; 4] {
 
 /// f̂ − f on the eight estimated channels.
 fn estimate_errors(s: &Sample) -> [f64; 8] {
+    std::array::from_fn(|i| estimate_error(s, i))
+}
+
+/// f̂ − f on estimated channel `i` (fa_uz … fa_tau_psi, then fs_z … fs_psi).
+fn estimate_error(s: &Sample, i: usize) -> f64 {
     let c = &s.controller;
     let p = &s.plant;
-    std::array::from_fn(|i| {
-        if i < 4 {
-            c.fa_hat[i] - p.fa_true[i]
-        } else {
-            c.fs_hat[i - 4] - p.fs_true[2 + i - 4]
-        }
-    })
+    if i < 4 {
+        c.fa_hat[i] - p.fa_true[i]
+    } else {
+        c.fs_hat[i - 4] - p.fs_true[2 + i - 4]
+    }
 }
 
 fn true_faults(s: &Sample) -> [f64; 8] {
@@ -289,7 +292,7 @@ pub fn compute(
         let tolerance = 0.1 * largest;
         let last_violation = samples.iter().rposition(|s| {
             // NaN counts as a violation.
-            let error = estimate_errors(s)[i].abs();
+            let error = estimate_error(s, i).abs();
             error.is_nan() || error > tolerance
         });
         let settled_at = match last_violation {
