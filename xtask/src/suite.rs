@@ -22,6 +22,12 @@ pub const DEBIAN_PACKAGES: &[&str] = &[
     "fonts-dejavu-core",
 ];
 
+/// The fuzz smoke run: seed, number of programs (about 30 s on a loaded 2-core machine) and
+/// the time cap.
+const FUZZ_SMOKE_SEED: &str = "20261214";
+const FUZZ_SMOKE_PROGRAMS: &str = "30000";
+const FUZZ_SMOKE_CAP_SECONDS: &str = "110";
+
 struct Stage {
     name: &'static str,
     outcome: Outcome,
@@ -40,6 +46,13 @@ fn is_summary(line: &str) -> bool {
     line.starts_with("test result:") || (counts && timed)
 }
 
+/// fuzz-campaign's figures line, its time-cap notice and its violations.
+fn is_fuzz_figure(line: &str) -> bool {
+    line.starts_with("fuzz figures:")
+        || line.starts_with("the time cap")
+        || line.starts_with("VIOLATION")
+}
+
 pub fn run(root: &Path) -> Result<()> {
     setup::ensure_debian_packages(DEBIAN_PACKAGES)?;
     let python_tests = root.join("tests/requirements.txt").exists()
@@ -54,16 +67,19 @@ pub fn run(root: &Path) -> Result<()> {
 
     let mut stages = Vec::new();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut stage = |name: &'static str, command: &mut Command| -> Result<bool> {
-        println!("\n==> {name}");
-        let outcome = run_streaming(command, is_summary)?;
-        let ok = outcome.success;
-        stages.push(Stage { name, outcome });
-        Ok(ok)
-    };
+    let mut stage =
+        |name: &'static str, command: &mut Command, keep: fn(&str) -> bool| -> Result<bool> {
+            println!("\n==> {name}");
+            let outcome = run_streaming(command, keep)?;
+            let ok = outcome.success;
+            stages.push(Stage { name, outcome });
+            Ok(ok)
+        };
+
     stage(
         "cargo fmt --check",
         Command::new(&cargo).args(["fmt", "--all", "--check"]),
+        is_summary,
     )?;
     stage(
         "cargo clippy",
@@ -75,18 +91,21 @@ pub fn run(root: &Path) -> Result<()> {
             "-D",
             "warnings",
         ]),
+        is_summary,
     )?;
     // `cargo test` does not build a cdylib-only crate's library for its integration tests,
     // which load the FMU binaries (the fixture's, the FMUs') through the C ABI.
     stage(
         "cargo build --lib",
         Command::new(&cargo).args(["build", "--workspace", "--lib"]),
+        is_summary,
     )?;
     // The packaged FMUs, for the independent-importer test and pytest (named to both, so
     // neither packages them again).
     let packaged = stage(
         "cargo xtask fmus",
         Command::new(&cargo).args(["xtask", "fmus"]),
+        is_summary,
     )?;
     let fmu_dir = crate::fmus::target_dir(root).join("fmu");
     let with_fmus = |command: &mut Command| {
@@ -99,14 +118,37 @@ pub fn run(root: &Path) -> Result<()> {
     let mut cargo_test = Command::new(&cargo);
     cargo_test.args(["test", "--workspace"]);
     with_fmus(&mut cargo_test);
-    stage("cargo test", &mut cargo_test)?;
+    stage("cargo test", &mut cargo_test, is_summary)?;
+    // The seeded fuzz smoke run (docs/reliability.md): after the tests, which built the
+    // debug FMU binaries it loads and the campaign binary itself (same profile, so nothing
+    // more is compiled). Fixed seed and program count; the time cap only keeps a slow
+    // machine within the two minutes the issue allows.
+    stage(
+        "fuzz smoke",
+        Command::new(&cargo).args([
+            "run",
+            "--quiet",
+            "-p",
+            "reliability",
+            "--bin",
+            "fuzz-campaign",
+            "--",
+            "--seed",
+            FUZZ_SMOKE_SEED,
+            "--programs",
+            FUZZ_SMOKE_PROGRAMS,
+            "--seconds",
+            FUZZ_SMOKE_CAP_SECONDS,
+        ]),
+        is_fuzz_figure,
+    )?;
     if let Some(python) = python {
         let mut pytest = Command::new(python);
         pytest
             .args(["-m", "pytest", "-q", "tests"])
             .current_dir(root);
         with_fmus(&mut pytest);
-        stage("pytest", &mut pytest)?;
+        stage("pytest", &mut pytest, is_summary)?;
     }
 
     println!("\n==> summary");

@@ -9,46 +9,47 @@
 //! cargo run --release -p reliability --bin fuzz-campaign -- --replay target/reliability/crashes/xxx.bin
 //! ```
 
+use clap::Parser;
 use reliability::fuzz::{self, Options, Stats};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+/// The call-sequence fuzzer with a seeded random generator (stable toolchain).
+#[derive(Parser)]
+#[command(name = "fuzz-campaign")]
 struct Args {
+    /// Time budget in seconds: the campaign stops when it is spent, whatever --programs says
+    /// (the safety net of the CI smoke run).
+    #[arg(long, default_value_t = 60.0, value_parser = positive_seconds, allow_negative_numbers = true)]
     seconds: f64,
+    /// Number of programs to run (the smoke run fixes it, so its work is deterministic).
+    #[arg(long, default_value_t = u64::MAX, value_parser = clap::value_parser!(u64).range(1..))]
     programs: u64,
+    /// Seed of the program generator (SplitMix64).
+    #[arg(long, default_value_t = 1)]
     seed: u64,
-    max_len: usize,
-    cross: bool,
-    out: PathBuf,
+    /// Longest program in bytes (each program's length is uniform in 0..=max-len).
+    #[arg(long, default_value_t = 2048, value_parser = clap::value_parser!(u64).range(1..=1 << 20))]
+    max_len: u64,
+    /// Never pass one FMU's instance to the other FMU's functions.
+    #[arg(long)]
+    no_cross: bool,
+    /// Directory for reproducers (the raw bytes of each violating program).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Decode, print and re-run reproducers instead of generating programs.
+    #[arg(long, value_name = "FILE")]
     replay: Vec<PathBuf>,
 }
 
-fn args() -> Args {
-    let mut a = Args {
-        seconds: 60.0,
-        programs: u64::MAX,
-        seed: 1,
-        max_len: 2048,
-        cross: true,
-        out: reliability::binaries::workspace_root().join("target/reliability/crashes"),
-        replay: Vec::new(),
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(k) = it.next() {
-        let mut v = || it.next().unwrap_or_else(|| panic!("{k} needs a value"));
-        match k.as_str() {
-            "--seconds" => a.seconds = v().parse().expect("--seconds"),
-            "--programs" => a.programs = v().parse().expect("--programs"),
-            "--seed" => a.seed = v().parse().expect("--seed"),
-            "--max-len" => a.max_len = v().parse().expect("--max-len"),
-            "--no-cross" => a.cross = false,
-            "--out" => a.out = PathBuf::from(v()),
-            "--replay" => a.replay.push(PathBuf::from(v())),
-            other => panic!("unknown argument {other}"),
-        }
+fn positive_seconds(s: &str) -> Result<f64, String> {
+    let x: f64 = s.parse().map_err(|e| format!("not a number: {e}"))?;
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("{x} is not a finite number of seconds > 0"))
     }
-    a
 }
 
 /// SplitMix64.
@@ -71,16 +72,28 @@ fn message(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 fn main() {
-    let a = args();
+    let a = Args::parse();
     let options = Options {
-        cross_fmu: a.cross,
+        cross_fmu: !a.no_cross,
         ..Options::default()
     };
-    std::panic::set_hook(Box::new(|_| {}));
+    // A missing or unloadable binary is a setup error, said once, not a panic per program.
+    for which in reliability::binaries::Which::BOTH {
+        if let Err(e) = reliability::fmu::Loaded::load(which) {
+            eprintln!("error: cannot load {}: {e}", which.model_identifier());
+            std::process::exit(2);
+        }
+    }
     reliability::fuzz::Harness::global();
+    // Violations are panics caught per program and reported below; the default hook would
+    // print each one a second time.
+    std::panic::set_hook(Box::new(|_| {}));
     if !a.replay.is_empty() {
         for f in &a.replay {
-            let data = std::fs::read(f).expect("read the reproducer");
+            let data = std::fs::read(f).unwrap_or_else(|e| {
+                eprintln!("error: --replay {}: {e}", f.display());
+                std::process::exit(2)
+            });
             let ops = fuzz::decode(&data, &options);
             for (k, op) in ops.iter().enumerate() {
                 println!("{k:4} {op:?}");
@@ -92,7 +105,13 @@ fn main() {
         }
         return;
     }
-    std::fs::create_dir_all(&a.out).expect("create --out");
+    let out = a.out.clone().unwrap_or_else(|| {
+        reliability::binaries::workspace_root().join("target/reliability/crashes")
+    });
+    if let Err(e) = std::fs::create_dir_all(&out) {
+        eprintln!("error: --out {}: {e}", out.display());
+        std::process::exit(2);
+    }
     let mut rng = Rng(a.seed);
     let mut total = Stats::default();
     let mut violations: Vec<String> = Vec::new();
@@ -102,13 +121,13 @@ fn main() {
     let mut n = 0u64;
     while n < a.programs && started.elapsed() < budget {
         n += 1;
-        let len = (rng.next() as usize) % (a.max_len + 1);
+        let len = (rng.next() % (a.max_len + 1)) as usize;
         let data: Vec<u8> = (0..len).map(|_| rng.next() as u8).collect();
         match catch_unwind(AssertUnwindSafe(|| fuzz::run_bytes(&data, &options))) {
             Ok(stats) => total.merge(&stats),
             Err(p) => {
                 let m = message(p.as_ref());
-                let file = a.out.join(format!("seed{}-program{n}.bin", a.seed));
+                let file = out.join(format!("seed{}-program{n}.bin", a.seed));
                 std::fs::write(&file, &data).expect("write the reproducer");
                 eprintln!("VIOLATION ({}): {m}", file.display());
                 violations.push(m);
@@ -129,6 +148,12 @@ fn main() {
     }
     let secs = started.elapsed().as_secs_f64();
     println!("seed {}: {:.1} s", a.seed, secs);
+    if n < a.programs && a.programs != u64::MAX {
+        println!(
+            "the time cap of {} s stopped the run after {n} of {} programs",
+            a.seconds, a.programs
+        );
+    }
     println!("programs (executions): {}", total.programs);
     println!(
         "FMI calls: {} ({:.0}/s)",
@@ -157,6 +182,14 @@ fn main() {
     println!("fmi2Error into the error state: {}", total.into_error_state);
     println!("distinct error reasons: {}", total.reasons.len());
     println!("violations: {}", violations.len());
+    // One line with the figures, for `cargo xtask test`'s summary.
+    println!(
+        "fuzz figures: {} programs, {} calls, {} distinct call sequences, {} violations in {secs:.1} s",
+        total.programs,
+        total.calls,
+        total.sequences.len(),
+        violations.len()
+    );
     let mut kinds: std::collections::BTreeMap<String, usize> = Default::default();
     for v in &violations {
         let key: String = v.split(": ").skip(1).collect::<Vec<_>>().join(": ");
