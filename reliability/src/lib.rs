@@ -8,12 +8,15 @@
 //! - [`log`]: the C-variadic logger (`csrc/logger.c`) and the per-instance message sink;
 //! - [`binaries`]: which `.so` files are loaded (the fresh debug cdylibs, or the files named
 //!   by `OCTOFTC_PLANT_SO` / `OCTOFTC_FTC_SO`, e.g. an AddressSanitizer build);
+//! - [`closed_loop`]: the plant and the controller connected as SPEC §9 steps them (the
+//!   dead-rotor cases, the threads test, the soak), every step folded into a digest;
 //! - [`fmu`]: a loaded binary and its modelDescription.xml;
 //! - [`fuzz`]: the call-sequence fuzzer — programs decoded from bytes, an oracle written from
 //!   `docs/fmi.md`, and the executor that checks it after every call.
 
 pub mod abi;
 pub mod binaries;
+pub mod closed_loop;
 pub mod fmu;
 pub mod fuzz;
 pub mod log;

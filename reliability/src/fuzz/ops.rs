@@ -1,8 +1,8 @@
 //! The fuzzer's programs: a sequence of FMI calls with their arguments, decoded from a byte
-//! string. libFuzzer (the long campaign) and proptest (the CI smoke run) both hand the fuzzer
-//! bytes, so there is one generator; every byte string decodes to a valid program (missing
-//! bytes read as zero), and shorter strings give shorter programs, which is what proptest's
-//! shrinking and libFuzzer's minimisation need.
+//! string. libFuzzer (the coverage-guided campaign) and `fuzz-campaign`'s seeded generator
+//! (the CI smoke run and the stable long run) both hand the fuzzer bytes, so there is one
+//! decoder; every byte string decodes to a valid program (missing bytes read as zero), and
+//! shorter strings give shorter programs, which is what libFuzzer's minimisation needs.
 //!
 //! Arguments are drawn from what a master may pass *and* from what it must not, as far as
 //! the callee can tell without undefined behaviour (docs/reliability.md, "The line"): NULL

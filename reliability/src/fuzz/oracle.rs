@@ -293,7 +293,7 @@ pub fn envelope_check(b: &[u8], guid16: &[u8; 16]) -> Result<(), &'static str> {
         return Err("reserved");
     }
     let setup = h.flags & 1 != 0;
-    if (h.flags & 6 != 0 && !setup) || (!setup && h.start.to_bits() != 0) {
+    if !setup && (h.flags & 6 != 0 || h.start.to_bits() != 0) {
         return Err("no experiment");
     }
     if h.flags & 2 != 0 {

@@ -20,7 +20,7 @@
 //!    controller's `Omega_cmd` and the plant's `Omega_actual` are in [0, Ω_max] once
 //!    initialised.
 //!
-//! A violation panics with the program position and the call; the callers (proptest,
+//! A violation panics with the program position and the call; the callers (the smoke run,
 //! libFuzzer, the campaign binary) report it.
 
 use super::ops::*;
@@ -67,7 +67,7 @@ impl Harness {
             Which::Ftc => &self.ftc,
         }
     }
-    /// The process-wide harness (libFuzzer and proptest run many programs per process).
+    /// The process-wide harness (libFuzzer and fuzz-campaign run many programs per process).
     pub fn global() -> &'static Harness {
         static H: std::sync::OnceLock<Harness> = std::sync::OnceLock::new();
         H.get_or_init(|| Harness::load().unwrap_or_else(|e| panic!("{e}")))
@@ -437,8 +437,12 @@ impl<'h> World<'h> {
         }
         if r == abi::ERROR {
             let text = error_text();
-            if let Some(k) = text.split(|c: char| c.is_ascii_digit() || c == '"').next() {
-                *self.stats.reasons.entry(k.to_string()).or_default() += 1;
+            // "fmi2SetReal: value -inf for \"y[3]\" …" → "fmi2SetReal: value -inf for ": the
+            // function, then the reason up to its first number or quoted name.
+            let (function, rest) = text.split_once(": ").unwrap_or(("", &text));
+            if let Some(k) = rest.split(|c: char| c.is_ascii_digit() || c == '"').next() {
+                let key = format!("{function}: {k}");
+                *self.stats.reasons.entry(key).or_default() += 1;
             }
             if text.contains("(the instance is now in state error)") {
                 self.stats.into_error_state += 1;
