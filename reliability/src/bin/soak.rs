@@ -158,7 +158,7 @@ fn main() {
             let mem = memory();
             first_report_mem.get_or_insert(mem);
             println!(
-                "t = {t:7.0} s: wall {:7.1} s, VmRSS {} KiB, VmHWM {} KiB; max |φ|,|θ| {:.4} rad, max |p|,|q|,|r| {:.4} rad/s, max position error {:.4} m",
+                "t = {t:7.0} s: wall {:7.1} s, VmRSS {} KiB, VmHWM {} KiB; max |φ|,|θ| {:.3e} rad, max |p|,|q|,|r| {:.3e} rad/s, max position error {:.3e} m",
                 started.elapsed().as_secs_f64(),
                 mem.0,
                 mem.1,
