@@ -2,7 +2,8 @@
 # The long reliability campaign (docs/reliability.md): outside CI, on the nightly toolchain.
 #
 #   reliability/campaign.sh build            # ASan + coverage builds of both FMUs and the fuzzer
-#   reliability/campaign.sh fuzz SECONDS     # libFuzzer, coverage-guided, under AddressSanitizer
+#   reliability/campaign.sh fuzz SECONDS [FLAGS]  # libFuzzer, coverage-guided, under AddressSanitizer
+#                                                 # (FLAGS: more libFuzzer flags, e.g. -len_control=0)
 #   reliability/campaign.sh replay DIR|FILE  # re-run a corpus or reproducers (no mutation)
 #
 # Everything is niced; libFuzzer stops an input above 4 GB RSS or 20 s. The corpus is kept in
@@ -41,7 +42,7 @@ run() {
 
 case "${1:-}" in
     build) build ;;
-    fuzz) run -max_total_time="${2:-600}" "$corpus" ;;
+    fuzz) seconds=${2:-600}; shift $(( $# < 2 ? $# : 2 )); run -max_total_time="$seconds" "$@" "$corpus" ;;
     replay) shift; run -runs=0 "$@" ;;
-    *) sed -n '2,9p' "$0"; exit 2 ;;
+    *) sed -n '2,10p' "$0"; exit 2 ;;
 esac
