@@ -366,7 +366,9 @@ mod tests {
         assert!(decode(&resigned(b.clone(), |_| {}), &[7; 16]).is_ok());
         let f64_at =
             |o: usize, x: f64| move |b: &mut [u8]| b[o..o + 8].copy_from_slice(&x.to_le_bytes());
-        let cases: Vec<(Box<dyn FnOnce(&mut [u8])>, &str)> = vec![
+        // An edit of the header bytes, and the phrase the refusal must contain.
+        type Case = (Box<dyn FnOnce(&mut [u8])>, &'static str);
+        let cases: Vec<Case> = vec![
             (Box::new(f64_at(48, f64::NAN)), "stop time"),
             (Box::new(f64_at(48, -1.0)), "stop time"),
             (
