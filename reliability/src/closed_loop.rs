@@ -138,9 +138,12 @@ impl<'a> Loop<'a> {
             side,
             status,
             time,
+            // The line the refusal logged, not a warning that may have followed it.
             reason: s
                 .messages()
-                .last()
+                .iter()
+                .rev()
+                .find(|e| e.status == status)
                 .map(|e| e.message.clone())
                 .unwrap_or_default(),
         };
