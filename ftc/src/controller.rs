@@ -434,6 +434,14 @@ impl Controller {
         let text = String::from_utf8(text).map_err(|_| SnapshotError::Invalid("gains text"))?;
         let gains =
             Gains::from_toml_str(&text).map_err(|_| SnapshotError::Invalid("gains section"))?;
+        // `save` writes the canonical text; any other text that parses (an edited, re-signed
+        // FMUstate) would be accepted and then read back with other bytes
+        // (docs/reliability.md, F11).
+        if gains.to_toml_string() != text {
+            return Err(SnapshotError::Invalid(
+                "gains text is not in the canonical form the controller writes",
+            ));
+        }
         let mut p = [0.0; 11];
         r.f64s(&mut p)?;
         let geometry = Geometry::from_code(r.u32()? as i32)

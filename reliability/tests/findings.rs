@@ -619,3 +619,42 @@ fn an_instance_of_the_other_fmu_is_refused_and_left_untouched() {
         assert_eq!(victim.step(1e-3), abi::OK, "and alive");
     }
 }
+
+/// F11 (found by the stable campaign, seed 2027, `--max-len 8192`): the controller's snapshot
+/// carries its gains as TOML text and `Controller::restore` parsed any text that parses. A
+/// re-signed FMUstate whose gains text was edited without changing its meaning (here a space
+/// before `=` turned into a tab) was accepted, and the state then read back with other bytes
+/// (the canonical text), against "a state set reads back byte for byte". The text must now be
+/// the canonical form the controller writes; anything else is refused, the instance unchanged.
+#[test]
+fn a_resigned_state_with_non_canonical_gains_text_is_refused() {
+    let fmu = loaded(Which::Ftc);
+    let uri = reliability::closed_loop::ftc_resource_uri();
+    let mut s = Slave::new(&fmu, "gains-text", Some(&uri)).unwrap();
+    s.initialize(0.0, &[], &[]).unwrap();
+    assert_eq!(s.step(1e-3), abi::OK);
+    let good = s.state_bytes().unwrap();
+    // " = " as the snapshot writes text: one little-endian u32 per byte.
+    let needle: Vec<u8> = b" = "
+        .iter()
+        .flat_map(|&c| u32::from(c).to_le_bytes())
+        .collect();
+    let at = good
+        .windows(needle.len())
+        .position(|w| w == needle)
+        .expect("the gains text in the controller's snapshot");
+    let bad = resigned(good.clone(), |b| b[at] = b'\t');
+    let (deserialized, set) = load_state(&s, &bad);
+    assert_eq!(deserialized, abi::OK, "the envelope is intact");
+    assert_eq!(
+        set,
+        abi::ERROR,
+        "accepted; reads back as {} bytes",
+        s.state_bytes().unwrap().len()
+    );
+    let e = last_error(&s);
+    assert!(e.contains("FMU state") && e.contains("canonical"), "{e}");
+    assert!(s.state_bytes().unwrap() == good, "the instance changed");
+    assert_eq!(load_state(&s, &good), (abi::OK, abi::OK));
+    assert_eq!(s.step(1e-3), abi::OK);
+}
