@@ -198,24 +198,6 @@ impl ControllerFmu {
 }
 
 /// The output with value reference `vr`, if it is one.
-/// Every Real output is finite (every one is a field of `ControllerOutputs`; the table has no
-/// locals).
-fn finite(o: &ControllerOutputs) -> bool {
-    [
-        o.omega_cmd.as_slice(),
-        o.u.as_slice(),
-        o.fa_hat.as_slice(),
-        o.fs_hat.as_slice(),
-        o.x_hat.as_slice(),
-        o.delta.as_slice(),
-        &[o.rho_bar],
-        o.att_cmd.as_slice(),
-        o.x_ref.as_slice(),
-    ]
-    .iter()
-    .all(|part| part.iter().all(|x| x.is_finite()))
-}
-
 #[inline]
 fn output(o: &ControllerOutputs, vr: u32) -> Option<f64> {
     output_block(o, vr - vr % 100)?
@@ -421,7 +403,8 @@ impl CoSimModel for ControllerFmu {
     }
 
     fn outputs_finite(&self) -> Option<bool> {
-        Some(finite(self.controller.as_ref()?.outputs()))
+        // Every Real output is a field of `ControllerOutputs` (the table has no locals).
+        Some(self.controller.as_ref()?.outputs().is_finite())
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
