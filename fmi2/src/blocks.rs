@@ -1,4 +1,5 @@
-//! Building large variable tables in `const` context.
+//! Building large variable tables in `const` context, and reading their vector outputs fast
+//! ([`read_blocks`]).
 //!
 //! An FMU with vector-valued signals (`y[1]`…`y[12]`, `Omega[1]`…`Omega[8]`) would otherwise
 //! spell out every element. These helpers make an indexed block from a template variable and
@@ -152,5 +153,73 @@ mod tests {
         crate::table::validate(&TABLE).unwrap();
         assert_eq!(index_of(&TABLE, 20), 2);
         assert_eq!(vr_range::<3>(7), [7, 8, 9]);
+    }
+}
+
+/// The fast path of [`crate::CoSimModel::get_reals`] for a table whose value references are
+/// `group_size · group + index` and whose outputs are vectors: `block(group)` gives the slice of
+/// one group, indexed by `vr % group_size`. A master reads whole vectors in order, so the block
+/// is looked up once per run of references into one group, not once per value. `false` as soon
+/// as a reference is not in a block (a parameter, the time, an unknown one): the layer then
+/// reads value by value, and whatever was written to `out` is overwritten.
+#[inline]
+pub fn read_blocks<'a>(
+    vrs: &[u32],
+    out: &mut [f64],
+    group_size: u32,
+    block: impl Fn(u32) -> Option<&'a [f64]>,
+) -> bool {
+    let mut current: (u32, &[f64]) = (u32::MAX, &[]);
+    for (o, &vr) in out.iter_mut().zip(vrs) {
+        let group = vr - vr % group_size;
+        if group != current.0 {
+            match block(group) {
+                Some(b) => current = (group, b),
+                None => return false,
+            }
+        }
+        match current.1.get((vr % group_size) as usize) {
+            Some(&x) => *o = x,
+            None => return false,
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod read_blocks_tests {
+    use super::read_blocks;
+
+    const A: [f64; 3] = [1.0, 2.0, 3.0];
+    const B: [f64; 1] = [9.0];
+
+    fn block(group: u32) -> Option<&'static [f64]> {
+        match group {
+            100 => Some(&A),
+            200 => Some(&B),
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn reads_runs_and_jumps_between_groups() {
+        let mut out = [0.0; 5];
+        assert!(read_blocks(
+            &[102, 100, 200, 101, 102],
+            &mut out,
+            100,
+            block
+        ));
+        assert_eq!(out, [3.0, 1.0, 9.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn refuses_a_reference_outside_every_block() {
+        let mut out = [0.0; 2];
+        // Past the end of a block, and a group with no block.
+        assert!(!read_blocks(&[100, 103], &mut out, 100, block));
+        assert!(!read_blocks(&[100, 300], &mut out, 100, block));
+        assert!(!read_blocks(&[201], &mut out, 100, block));
+        assert!(read_blocks(&[], &mut out, 100, block));
     }
 }

@@ -278,24 +278,10 @@ impl CoSimModel for ControllerFmu {
             return Ok(false);
         };
         let outputs = c.outputs();
-        // A master reads whole vectors in order: the group's block is looked up once per run
-        // of references into it, not once per value.
-        let mut block: (u32, &[f64]) = (u32::MAX, &[]);
-        for (o, &vr) in out.iter_mut().zip(vrs) {
-            let group = vr - vr % 100;
-            if group != block.0 {
-                match output_block(outputs, group) {
-                    Some(b) => block = (group, b),
-                    // An input, a parameter or the time: the layer reads value by value.
-                    None => return Ok(false),
-                }
-            }
-            match block.1.get((vr % 100) as usize) {
-                Some(&x) => *o = x,
-                None => return Ok(false),
-            }
-        }
-        Ok(true)
+        // Anything but an output (an input, a parameter or the time): the layer reads value by value.
+        Ok(fmi2::blocks::read_blocks(vrs, out, 100, |group| {
+            output_block(outputs, group)
+        }))
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {

@@ -229,24 +229,10 @@ impl CoSimModel for PlantFmu {
         if self.plant.is_none() {
             return Ok(false);
         }
-        // A master reads whole vectors in order: the group's block is looked up once per run
-        // of references into it, not once per value.
-        let mut block: (u32, &[f64]) = (u32::MAX, &[]);
-        for (o, &vr) in out.iter_mut().zip(vrs) {
-            let group = vr - vr % 100;
-            if group != block.0 {
-                match output_block(&self.outputs, group) {
-                    Some(b) => block = (group, b),
-                    // A parameter or the time: the layer reads value by value.
-                    None => return Ok(false),
-                }
-            }
-            match block.1.get((vr % 100) as usize) {
-                Some(&x) => *o = x,
-                None => return Ok(false),
-            }
-        }
-        Ok(true)
+        // Anything but an output (a parameter or the time): the layer reads value by value.
+        Ok(fmi2::blocks::read_blocks(vrs, out, 100, |group| {
+            output_block(&self.outputs, group)
+        }))
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
