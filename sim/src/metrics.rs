@@ -114,10 +114,6 @@ fn max_abs_step(m: f64, v: f64) -> f64 {
     if v.is_nan() { f64::NAN } else { m.max(v.abs()) }
 }
 
-fn max_abs(values: impl Iterator<Item = f64>) -> f64 {
-    values.fold(0.0f64, max_abs_step)
-}
-
 /// Running sums of the tracking errors over one set of samples (the whole run, or t ≥ 5.5 s).
 #[derive(Default)]
 struct ErrorSums {
@@ -241,6 +237,12 @@ pub fn compute(
     let mut saturated_samples = 0usize;
     let (mut effort, mut variation, mut max_rotor_speed) = (0.0, 0.0, 0.0f64);
     let mut previous: Option<&Sample> = None;
+    let mut env = EnvelopeMaxima {
+        angle: 0.0,
+        rate: 0.0,
+        thrust_ratio_min: f64::INFINITY,
+        thrust_ratio_max: f64::NEG_INFINITY,
+    };
     for s in samples {
         all.add(s);
         if s.t >= AFTER_FAULT - 1e-9 {
@@ -274,16 +276,18 @@ pub fn compute(
             .iter()
             .copied()
             .fold(max_rotor_speed, f64::max);
+        env.angle = [x[3], x[4]].into_iter().fold(env.angle, max_abs_step);
+        env.rate = [x[9], x[10], x[11]]
+            .into_iter()
+            .fold(env.rate, max_abs_step);
+        let thrust_ratio = (s.controller.u[0] + params.g) / params.g;
+        env.thrust_ratio_min = env.thrust_ratio_min.min(thrust_ratio);
+        env.thrust_ratio_max = env.thrust_ratio_max.max(thrust_ratio);
     }
     let stable = finite && bounded && trace.termination == Termination::Completed;
 
-    let fault_estimate_rms = FaultChannels::from_array(std::array::from_fn(|i| {
-        if after.n == 0 {
-            0.0
-        } else {
-            (estimate_square[i] / after.n as f64).sqrt()
-        }
-    }));
+    let fault_estimate_rms =
+        FaultChannels::from_array(std::array::from_fn(|i| after.rms(estimate_square[i])));
     let settle = std::array::from_fn(|i| {
         let largest = largest_fault[i];
         if largest == 0.0 || samples.is_empty() {
@@ -307,27 +311,6 @@ pub fn compute(
     let effort = effort * h;
     let span = (samples.len().max(2) - 1) as f64 * h;
 
-    let thrust_ratio = |s: &Sample| (s.controller.u[0] + params.g) / params.g;
-    let env = EnvelopeMaxima {
-        angle: max_abs(
-            samples
-                .iter()
-                .flat_map(|s| [s.plant.x_true[3], s.plant.x_true[4]]),
-        ),
-        rate: max_abs(
-            samples
-                .iter()
-                .flat_map(|s| [s.plant.x_true[9], s.plant.x_true[10], s.plant.x_true[11]]),
-        ),
-        thrust_ratio_min: samples
-            .iter()
-            .map(thrust_ratio)
-            .fold(f64::INFINITY, f64::min),
-        thrust_ratio_max: samples
-            .iter()
-            .map(thrust_ratio)
-            .fold(f64::NEG_INFINITY, f64::max),
-    };
     let envelope_ok = env.angle <= envelope.angle_max
         && env.rate <= envelope.rate_max
         && env.thrust_ratio_min >= envelope.thrust_ratio_min
