@@ -107,7 +107,7 @@ pub(crate) fn binary_entry(model_identifier: &str) -> String {
 
 /// An RFC 8089 `file:` URI for an absolute path, percent-encoding all but unreserved
 /// characters and `/` (what FMI 2.0 asks for in `fmuResourceLocation`).
-pub(crate) fn file_uri(path: &Path) -> String {
+pub fn file_uri(path: &Path) -> String {
     let mut uri = String::from("file://");
     let text = path.to_string_lossy();
     let text = text.replace('\\', "/");

@@ -73,6 +73,7 @@ mod instance;
 mod logging;
 mod xml;
 
+pub use archive::file_uri;
 pub use description::{
     Causality, CoSimulation, DefaultExperiment, Expected, Initial, ModelDescription,
     ModelStructure, ScalarVariable, Unknown, ValueReference, VarType, Variability, VariableKind,

@@ -16,7 +16,6 @@ use crate::types::*;
 use core::ffi::{CStr, c_char};
 use std::any::Any;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::PathBuf;
 
 fn panic_message(p: &(dyn Any + Send)) -> &str {
     if let Some(s) = p.downcast_ref::<&'static str>() {
@@ -167,40 +166,6 @@ unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, String> {
         .map_err(|_| format!("{what} is not valid UTF-8"))
 }
 
-/// `file:` URI → path (percent-decoded); other schemes → None.
-pub fn file_uri_to_path(uri: &str) -> Option<PathBuf> {
-    let rest = uri.strip_prefix("file:")?;
-    let path = if let Some(r) = rest.strip_prefix("//") {
-        // file://host/path: only an empty host or localhost is local.
-        let slash = r.find('/')?;
-        let host = &r[..slash];
-        if !(host.is_empty() || host == "localhost") {
-            return None;
-        }
-        &r[slash..]
-    } else {
-        rest
-    };
-    let b = path.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'%' {
-            let hex = std::str::from_utf8(b.get(i + 1..i + 3)?).ok()?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            out.push(b[i]);
-            i += 1;
-        }
-    }
-    let s = String::from_utf8(out).ok()?;
-    if s.is_empty() {
-        return None;
-    }
-    Some(PathBuf::from(s))
-}
-
 // ---- functions without an instance -------------------------------------------------------
 
 pub fn get_types_platform() -> *const c_char {
@@ -277,7 +242,7 @@ pub unsafe fn instantiate<M: CoSimModel>(
             .map(str::to_owned);
         let info = InstantiationInfo {
             instance_name: name.to_owned(),
-            resource_dir: location.as_deref().and_then(file_uri_to_path),
+            resource_dir: location.as_deref().and_then(crate::uri::file_uri_to_path),
             resource_location: location,
             visible: visible != fmi2False,
         };
@@ -851,21 +816,4 @@ pub unsafe fn get_text<M: CoSimModel>(kind: i32, buf: *mut c_char, size: usize) 
         need
     }))
     .unwrap_or(0)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::file_uri_to_path;
-    use std::path::PathBuf;
-
-    #[test]
-    fn file_uris() {
-        let p = |s| file_uri_to_path(s);
-        assert_eq!(p("file:///a/b%20c/"), Some(PathBuf::from("/a/b c/")));
-        assert_eq!(p("file:/tmp/x"), Some(PathBuf::from("/tmp/x")));
-        assert_eq!(p("file://localhost/tmp"), Some(PathBuf::from("/tmp")));
-        assert_eq!(p("file://server/share"), None);
-        assert_eq!(p("http://x/y"), None);
-        assert_eq!(p("file:///bad%zz"), None);
-    }
 }

@@ -17,7 +17,7 @@
 //!
 //! ## What is supported
 //! - **FMI 2.0 Co-Simulation only** (`fmuType = fmi2CoSimulation`; Model Exchange is refused
-//!   at `fmi2Instantiate`), binary FMUs for `linux64`.
+//!   at `fmi2Instantiate`), binary FMUs for `linux64` and `win64` (docs/fmi.md, "Platforms").
 //! - Real, Integer, Boolean and String variables; all 15 legal causality/variability pairs and
 //!   the `initial` rules of FMI 2.0 §2.2.7, checked ([`table::validate`]) at instantiation, when
 //!   the XML is generated and in a unit test the macro adds to every FMU crate.
@@ -79,6 +79,7 @@ pub mod store;
 pub mod table;
 pub mod types;
 pub mod units;
+pub mod uri;
 pub mod xml;
 
 pub use logging::{Category, Log};

@@ -1,8 +1,9 @@
 //! Writing `.fmu` archives (feature `package`).
 //!
-//! Layout: `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so` (no `lib` prefix),
+//! Layout: `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<so|dll|dylib>` for
+//! each platform given (no `lib` prefix: `binaries/linux64/x.so`, `binaries/win64/x.dll`),
 //! `documentation/index.html`, `resources/<path>` for each resource given. Entries are written
-//! in that fixed order (resources sorted), all with the DOS epoch timestamp (1980-01-01) and
+//! in that fixed order (binaries in the order given, resources sorted), all with the DOS epoch timestamp (1980-01-01) and
 //! fixed permissions, so the same inputs give a byte-identical archive. The file is written to
 //! a temporary file in the target directory and renamed into place, so a reader never sees a
 //! partial `.fmu`.
@@ -23,6 +24,8 @@ pub enum PackageError {
     Binary(String),
     /// A resource path is absolute, escapes `resources/`, or is not UTF-8/forward-slashed.
     BadResourcePath(String),
+    /// A platform binary is given twice, has no `.so`/`.dll`/`.dylib` extension, or none is given.
+    BadBinary(String),
 }
 
 impl fmt::Display for PackageError {
@@ -32,6 +35,7 @@ impl fmt::Display for PackageError {
             PackageError::Zip(e) => write!(f, "zip error: {e}"),
             PackageError::Binary(e) => write!(f, "FMU binary: {e}"),
             PackageError::BadResourcePath(p) => write!(f, "bad resource path \"{p}\""),
+            PackageError::BadBinary(p) => write!(f, "bad platform binary: {p}"),
         }
     }
 }
@@ -55,12 +59,55 @@ impl From<zip::result::ZipError> for PackageError {
 pub struct FmuContents {
     pub model_identifier: String,
     pub model_description_xml: String,
-    /// The shared library to ship as `binaries/linux64/<model_identifier>.so`.
-    pub binary: PathBuf,
+    /// The shared libraries to ship, one per platform: each goes to
+    /// `binaries/<platform>/<model_identifier>.<its extension>`.
+    pub binaries: Vec<PlatformBinary>,
     /// `(path inside resources/, file on disk)`.
     pub resources: Vec<(String, PathBuf)>,
     /// The complete `documentation/index.html`.
     pub documentation_html: String,
+}
+
+/// One platform's shared library.
+#[derive(Clone, Debug)]
+pub struct PlatformBinary {
+    /// The `binaries/` folder (FMI 2.0 §2.3: `linux64`, `win64`, `darwin64`).
+    pub platform: String,
+    pub path: PathBuf,
+}
+
+impl PlatformBinary {
+    pub fn new(platform: &str, path: impl Into<PathBuf>) -> Self {
+        PlatformBinary {
+            platform: platform.to_string(),
+            path: path.into(),
+        }
+    }
+
+    /// `binaries/<platform>/<model_identifier>.<extension>`.
+    fn entry(&self, model_identifier: &str) -> Result<String, PackageError> {
+        let extension = self
+            .path
+            .extension()
+            .and_then(|e| e.to_str())
+            .filter(|e| matches!(*e, "so" | "dll" | "dylib"))
+            .ok_or_else(|| {
+                PackageError::BadBinary(format!(
+                    "{} is not a .so, .dll or .dylib",
+                    self.path.display()
+                ))
+            })?;
+        if self.platform.is_empty() || self.platform.contains(['/', '\\', '.']) {
+            return Err(PackageError::BadBinary(format!(
+                "platform folder \"{}\"",
+                self.platform
+            )));
+        }
+        Ok(format!(
+            "binaries/{}/{model_identifier}.{extension}",
+            self.platform
+        ))
+    }
 }
 
 /// The text artefacts read out of a built FMU binary.
@@ -110,16 +157,30 @@ pub fn read_binary_texts(binary: &Path) -> Result<BinaryTexts, PackageError> {
     })
 }
 
-/// Package a built FMU binary: read its modelDescription.xml and documentation table from the
-/// binary itself, add the caller's prose (an HTML fragment) and resources, and write `out`
-/// atomically. Returns the texts read (model identifier, GUID, ...).
+/// Package a built `linux64` FMU binary: read its modelDescription.xml and documentation table
+/// from the binary itself, add the caller's prose (an HTML fragment) and resources, and write
+/// `out` atomically. Returns the texts read (model identifier, GUID, ...).
 pub fn package_binary(
     binary: &Path,
     resources: &[(String, PathBuf)],
     prose_html: &str,
     out: &Path,
 ) -> Result<BinaryTexts, PackageError> {
-    let t = read_binary_texts(binary)?;
+    let binaries = [PlatformBinary::new("linux64", binary)];
+    package_binaries(binary, &binaries, resources, prose_html, out)
+}
+
+/// Package the binaries of one FMU for several platforms, its texts read from `host_binary`
+/// (the one this machine can load; every platform's binary is built from the same sources, so
+/// the same table).
+pub fn package_binaries(
+    host_binary: &Path,
+    binaries: &[PlatformBinary],
+    resources: &[(String, PathBuf)],
+    prose_html: &str,
+    out: &Path,
+) -> Result<BinaryTexts, PackageError> {
+    let t = read_binary_texts(host_binary)?;
     let doc = crate::xml::documentation_page(
         &t.model_name,
         &t.description,
@@ -131,7 +192,7 @@ pub fn package_binary(
         &FmuContents {
             model_identifier: t.model_identifier.clone(),
             model_description_xml: t.model_description_xml.clone(),
-            binary: binary.to_owned(),
+            binaries: binaries.to_vec(),
             resources: resources.to_vec(),
             documentation_html: doc,
         },
@@ -168,6 +229,17 @@ pub fn write_fmu(c: &FmuContents, out: &Path) -> Result<(), PackageError> {
     for (p, _) in &resources {
         check_resource_path(p)?;
     }
+    if c.binaries.is_empty() {
+        return Err(PackageError::BadBinary("no binary given".into()));
+    }
+    let mut entries = Vec::with_capacity(c.binaries.len());
+    for b in &c.binaries {
+        let entry = b.entry(&c.model_identifier)?;
+        if entries.iter().any(|(e, _)| *e == entry) {
+            return Err(PackageError::BadBinary(format!("{entry} given twice")));
+        }
+        entries.push((entry, &b.path));
+    }
     let dir = match out.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
         _ => PathBuf::from("."),
@@ -192,11 +264,10 @@ pub fn write_fmu(c: &FmuContents, out: &Path) -> Result<(), PackageError> {
         };
         z.start_file("modelDescription.xml", opts(0o644))?;
         z.write_all(c.model_description_xml.as_bytes())?;
-        z.start_file(
-            format!("binaries/linux64/{}.so", c.model_identifier),
-            opts(0o755),
-        )?;
-        z.write_all(&fs::read(&c.binary)?)?;
+        for (entry, path) in &entries {
+            z.start_file(entry.as_str(), opts(0o755))?;
+            z.write_all(&fs::read(path)?)?;
+        }
         z.start_file("documentation/index.html", opts(0o644))?;
         z.write_all(c.documentation_html.as_bytes())?;
         for (p, src) in &resources {
@@ -227,12 +298,17 @@ mod tests {
     fn contents(dir: &Path) -> FmuContents {
         let bin = dir.join("libx.so");
         fs::write(&bin, b"\x7fELF fake").unwrap();
+        let dll = dir.join("x.dll");
+        fs::write(&dll, b"MZ fake").unwrap();
         let res = dir.join("gains.toml");
         fs::write(&res, b"k = 1\n").unwrap();
         FmuContents {
             model_identifier: "x".into(),
             model_description_xml: "<fmiModelDescription/>".into(),
-            binary: bin,
+            binaries: vec![
+                PlatformBinary::new("linux64", bin),
+                PlatformBinary::new("win64", dll),
+            ],
             resources: vec![("data/gains.toml".into(), res)],
             documentation_html: "<html></html>".into(),
         }
@@ -256,6 +332,7 @@ mod tests {
             [
                 "modelDescription.xml",
                 "binaries/linux64/x.so",
+                "binaries/win64/x.dll",
                 "documentation/index.html",
                 "resources/data/gains.toml"
             ]
@@ -287,6 +364,29 @@ mod tests {
                     Err(PackageError::BadResourcePath(_))
                 ),
                 "{p}"
+            );
+        }
+        assert!(!d.path().join("x.fmu").exists());
+    }
+
+    #[test]
+    fn bad_platform_binaries_are_refused() {
+        let d = tempfile::tempdir().unwrap();
+        let cases: [fn(&mut FmuContents); 4] = [
+            |c| c.binaries.clear(),
+            |c| c.binaries[1].platform = "linux64".into(),
+            |c| c.binaries[1].path.set_extension("exe"),
+            |c| c.binaries[1].platform = "../win64".into(),
+        ];
+        for (i, edit) in cases.iter().enumerate() {
+            let mut c = contents(d.path());
+            edit(&mut c);
+            assert!(
+                matches!(
+                    write_fmu(&c, &d.path().join("x.fmu")),
+                    Err(PackageError::BadBinary(_))
+                ),
+                "case {i}"
             );
         }
         assert!(!d.path().join("x.fmu").exists());

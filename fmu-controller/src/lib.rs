@@ -152,13 +152,8 @@ impl ControllerFmu {
     fn load_gains(&self, log: &mut Log) -> Result<(Gains, GainsSource), ModelError> {
         if !self.gains_file.is_empty() {
             let source = GainsSource::File(self.gains_file.clone());
-            let path = if self.gains_file.starts_with("file:") {
-                fmi2::ffi::file_uri_to_path(&self.gains_file).ok_or_else(|| {
-                    ModelError::invalid(format!("{source}: not a local file: URI"))
-                })?
-            } else {
-                PathBuf::from(&self.gains_file)
-            };
+            let path = fmi2::uri::path_or_file_uri(&self.gains_file)
+                .ok_or_else(|| ModelError::invalid(format!("{source}: not a local file: URI")))?;
             let gains = Gains::from_file(&path)
                 .map_err(|e| ModelError::invalid(format!("{source}: {e}")))?;
             return Ok((gains, source));

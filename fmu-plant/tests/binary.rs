@@ -4,23 +4,10 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-/// `target/<profile>/liboctorotor_plant.so`, next to the `deps/` folder of this test binary. Built here:
-/// `cargo test` does not build a cdylib-only crate's library for its integration tests.
+/// `target/<profile>/liboctorotor_plant.so`, built for this test (`cargo test` does not build a
+/// cdylib-only crate's library for its integration tests).
 fn so_path() -> PathBuf {
-    let exe = std::env::current_exe().expect("test binary path");
-    let profile_dir = exe
-        .parent()
-        .and_then(|deps| deps.parent())
-        .expect("target/<profile>/deps/<test>");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut build = Command::new(cargo);
-    build.args(["build", "--quiet", "-p", "fmu-plant"]);
-    if profile_dir.ends_with("release") {
-        build.arg("--release");
-    }
-    let status = build.status().expect("cargo runs");
-    assert!(status.success(), "cargo build -p fmu-plant failed");
-    profile_dir.join("liboctorotor_plant.so")
+    fmu_tests::cdylib("fmu-plant", "liboctorotor_plant.so")
 }
 
 #[test]

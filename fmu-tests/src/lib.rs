@@ -1,9 +1,12 @@
-//! Where the packaged FMUs are, for the tests in `tests/` (which load them through the FMI C ABI
-//! with an independent importer and never link the FMU crates).
+//! Where the FMU binaries the workspace's tests load are, built when they are missing (tests
+//! load them through the FMI C ABI and never link the FMU crates).
 //!
-//! `cargo xtask test` packages them first and names them in `OCTOROTOR_PLANT_FMU` and
-//! `OCTOROTOR_FTC_FMU`; otherwise the first call runs `cargo xtask fmus` (incremental) so that
-//! `cargo test -p fmu-tests` works on its own.
+//! - [`packaged_fmus`]: the packaged `.fmu` files. `cargo xtask test` packages them first (for
+//!   every platform) and names them in `OCTOROTOR_PLANT_FMU` and `OCTOROTOR_FTC_FMU`; otherwise
+//!   the first call runs `cargo xtask fmus --platform linux64` (incremental, this host's binaries
+//!   only) so that `cargo test` works on its own.
+//! - [`cdylib`]: a cdylib-only crate's library in the calling test's profile, which
+//!   `cargo test` does not build for another target's tests.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -38,11 +41,14 @@ pub fn packaged_fmus() -> &'static PackagedFmus {
         let root = workspace_root();
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let status = Command::new(cargo)
-            .args(["xtask", "fmus"])
+            .args(["xtask", "fmus", "--platform", "linux64"])
             .current_dir(root)
             .status()
             .expect("cargo runs");
-        assert!(status.success(), "`cargo xtask fmus` failed");
+        assert!(
+            status.success(),
+            "`cargo xtask fmus --platform linux64` failed"
+        );
         let dir = match std::env::var_os("CARGO_TARGET_DIR") {
             Some(d) => root.join(d),
             None => root.join("target"),
@@ -53,4 +59,26 @@ pub fn packaged_fmus() -> &'static PackagedFmus {
             ftc: dir.join("octorotor_ftc.fmu"),
         }
     })
+}
+
+/// `target/<profile>/<library>` of cdylib crate `package`, built (`cargo build -p package
+/// --lib`, a no-op when up to date) in the profile of the test binary calling this.
+pub fn cdylib(package: &str, library: &str) -> PathBuf {
+    let exe = std::env::current_exe().expect("test binary path");
+    let profile_dir = exe
+        .parent()
+        .and_then(|deps| deps.parent())
+        .expect("target/<profile>/deps/<test>")
+        .to_path_buf();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut build = Command::new(cargo);
+    build
+        .args(["build", "--quiet", "--lib", "-p", package])
+        .current_dir(workspace_root());
+    if profile_dir.ends_with("release") {
+        build.arg("--release");
+    }
+    let status = build.status().expect("cargo runs");
+    assert!(status.success(), "cargo build -p {package} --lib failed");
+    profile_dir.join(library)
 }

@@ -112,6 +112,16 @@ impl<'a> Slave<'a> {
         Ok(())
     }
 
+    /// `fmi2SetString` of one variable by name.
+    pub fn set_string(&mut self, name: &str, text: &str) -> Result<(), String> {
+        let vr = self.fmu.vr(name);
+        let text = CString::new(text).map_err(|e| e.to_string())?;
+        let p = text.as_ptr();
+        // SAFETY: `self.c` is live; one vr and one NUL-terminated string.
+        let r = unsafe { (self.fmu.api.set_string)(self.c, &vr, 1, &p) };
+        self.check(&format!("fmi2SetString({name})"), r)
+    }
+
     pub fn set_real(&mut self, vr: u32, x: f64) -> i32 {
         unsafe { (self.fmu.api.set_real)(self.c, &vr, 1, &x) }
     }

@@ -1,22 +1,27 @@
-//! `cargo xtask fmus [--update-model-descriptions]`: builds the two FMU crates as release
-//! cdylibs and packages them as `target/fmu/octorotor_plant.fmu` and
-//! `target/fmu/octorotor_ftc.fmu` with `fmi2::package`, then writes the SSP of the closed
-//! loop, `target/fmu/octoftc.ssp` (`ssp.rs`).
+//! `cargo xtask fmus [--platform LIST] [--update-model-descriptions]`: builds the two FMU
+//! crates as release cdylibs for every platform (by default this host's and, from x86-64
+//! Linux, the Windows cross build: `binaries/linux64/*.so` beside `binaries/win64/*.dll`) and
+//! packages them as `target/fmu/octorotor_plant.fmu` and `target/fmu/octorotor_ftc.fmu` with
+//! `fmi2::package`, then writes the SSP of the closed loop, `target/fmu/octoftc.ssp`
+//! (`ssp.rs`). `--platform linux64` is the quick Linux-only build of the edit–test loop.
 //!
-//! The modelDescription.xml of each archive is read out of the built binary itself
-//! (`fmi2rs_get_text`, docs/fmi.md). It must equal the committed copy under
-//! `modelDescription/`; with `--update-model-descriptions` the committed copy is rewritten from
-//! the binary instead (atomically), to be reviewed and committed with the table change.
+//! The modelDescription.xml of each archive is read out of the host's built binary itself
+//! (`fmi2rs_get_text`, docs/fmi.md); every platform's binary is built from the same sources.
+//! It must equal the committed copy under `modelDescription/`; with
+//! `--update-model-descriptions` the committed copy is rewritten from the binary instead
+//! (atomically), to be reviewed and committed with the table change.
 
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use crate::platform::Platform;
+use fmi2::package::PlatformBinary;
+
 /// One FMU crate and what goes into its archive.
 pub struct FmuCrate {
     pub package: &'static str,
-    /// The cdylib's file name (`lib<name>.so`).
-    pub library: &'static str,
+    /// The cdylib's crate name (`lib<name>.so`, `<name>.dll`): the model identifier.
     pub model_identifier: &'static str,
     /// `(path inside resources/, file relative to the workspace root)`.
     pub resources: &'static [(&'static str, &'static str)],
@@ -27,14 +32,12 @@ pub struct FmuCrate {
 pub const FMUS: [FmuCrate; 2] = [
     FmuCrate {
         package: "fmu-plant",
-        library: "liboctorotor_plant.so",
         model_identifier: "octorotor_plant",
         resources: &[],
         prose: "fmu-plant/documentation.html",
     },
     FmuCrate {
         package: "fmu-controller",
-        library: "liboctorotor_ftc.so",
         model_identifier: "octorotor_ftc",
         resources: &[("gains.toml", ftc::gains::DEFAULT_GAINS_PATH)],
         prose: "fmu-controller/documentation.html",
@@ -58,49 +61,87 @@ pub fn committed_model_description(root: &Path, model_identifier: &str) -> PathB
 /// A copy of `binary` in `dir` without its debug sections (the release profile's line tables,
 /// kept for the workspace's own binaries): the shipped `.so` is ~6× smaller, so an FMU unzips
 /// faster in every master (docs/performance.md). Symbols stay, for profilers and backtraces.
-fn stripped_copy(binary: &Path, dir: &Path) -> Result<PathBuf> {
+fn stripped_copy(binary: &Path, dir: &Path, strip: &str) -> Result<PathBuf> {
     std::fs::create_dir_all(dir)?;
     let copy = dir.join(binary.file_name().context("a binary has a file name")?);
-    let status = Command::new("strip")
+    let status = Command::new(strip)
         .arg("--strip-debug")
         .arg("-o")
         .arg(&copy)
         .arg(binary)
         .status()
-        .context("cannot run `strip` (binutils; `cargo xtask test` installs it)")?;
+        .with_context(|| {
+            format!("cannot run `{strip}` (binutils; `cargo xtask test` installs it)")
+        })?;
     if !status.success() {
-        bail!("strip --strip-debug {} failed", binary.display());
+        bail!("{strip} --strip-debug {} failed", binary.display());
     }
     Ok(copy)
 }
 
-/// Builds and packages both FMUs; returns the `.fmu` paths.
-pub fn run(root: &Path, update_model_descriptions: bool) -> Result<Vec<PathBuf>> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut build = Command::new(cargo);
-    build.args(["build", "--release", "--quiet"]);
-    for fmu in &FMUS {
-        build.args(["-p", fmu.package]);
+/// Where `platform`'s release build of FMU crate `fmu` is, and the `strip` that reads it.
+fn built_binary(root: &Path, platform: &Platform, fmu: &FmuCrate) -> Result<(PathBuf, String)> {
+    let file = platform.library_file(fmu.model_identifier);
+    if platform.is_host() {
+        Ok((target_dir(root).join("release").join(file), "strip".into()))
+    } else {
+        let prefix = crate::cross::binutils_prefix(platform)?;
+        Ok((
+            crate::cross::artefact_dir(root, platform)?.join(file),
+            format!("{prefix}-strip"),
+        ))
     }
-    let status = build
-        .current_dir(root)
-        .status()
-        .context("cannot run cargo build")?;
-    if !status.success() {
-        bail!("cargo build --release of the FMU crates failed");
+}
+
+/// Builds both FMU crates for every platform of `platforms` (the host's with this toolchain,
+/// the others cross).
+fn build(root: &Path, platforms: &[Platform]) -> Result<()> {
+    let packages: Vec<&str> = FMUS.iter().map(|f| f.package).collect();
+    for platform in platforms {
+        if platform.is_host() {
+            let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+            let mut build = Command::new(cargo);
+            build.args(["build", "--release", "--quiet"]);
+            for p in &packages {
+                build.args(["-p", p]);
+            }
+            let status = build
+                .current_dir(root)
+                .status()
+                .context("cannot run cargo build")?;
+            if !status.success() {
+                bail!("cargo build --release of the FMU crates failed");
+            }
+        } else {
+            crate::cross::build(root, platform, &packages)?;
+        }
     }
+    Ok(())
+}
+
+/// Builds and packages both FMUs for `platforms`; returns the `.fmu` paths.
+pub fn run(
+    root: &Path,
+    platforms: &[Platform],
+    update_model_descriptions: bool,
+) -> Result<Vec<PathBuf>> {
+    let host = platforms
+        .iter()
+        .find(|p| p.is_host())
+        .context("the platforms must include this host's, whose binary the packager reads")?;
+    build(root, platforms)?;
     let target = target_dir(root);
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir)?;
     let mut written = Vec::new();
     for fmu in &FMUS {
-        let binary = target.join("release").join(fmu.library);
-        let texts = fmi2::package::read_binary_texts(&binary)
-            .with_context(|| format!("reading {}", binary.display()))?;
+        let (host_binary, _) = built_binary(root, host, fmu)?;
+        let texts = fmi2::package::read_binary_texts(&host_binary)
+            .with_context(|| format!("reading {}", host_binary.display()))?;
         if texts.model_identifier != fmu.model_identifier {
             bail!(
                 "{} reports modelIdentifier {}, expected {}",
-                binary.display(),
+                host_binary.display(),
                 texts.model_identifier,
                 fmu.model_identifier
             );
@@ -128,11 +169,23 @@ pub fn run(root: &Path, update_model_descriptions: bool) -> Result<Vec<PathBuf>>
             .collect();
         let prose = std::fs::read_to_string(root.join(fmu.prose))
             .with_context(|| format!("reading {}", fmu.prose))?;
-        let shipped = stripped_copy(&binary, &target.join("fmu-binaries"))?;
+        let mut shipped = Vec::new();
+        for platform in platforms {
+            let (binary, strip) = built_binary(root, platform, fmu)?;
+            let dir = target.join("fmu-binaries").join(platform.fmi2_folder);
+            let copy = stripped_copy(&binary, &dir, &strip)?;
+            shipped.push(PlatformBinary::new(platform.fmi2_folder, copy));
+        }
         let out = out_dir.join(format!("{}.fmu", fmu.model_identifier));
-        fmi2::package::package_binary(&shipped, &resources, &prose, &out)
+        fmi2::package::package_binaries(&host_binary, &shipped, &resources, &prose, &out)
             .with_context(|| format!("packaging {}", out.display()))?;
-        println!("wrote {} (GUID {})", out.display(), texts.guid);
+        let folders: Vec<&str> = platforms.iter().map(|p| p.fmi2_folder).collect();
+        println!(
+            "wrote {} ({}; GUID {})",
+            out.display(),
+            folders.join(" + "),
+            texts.guid
+        );
         written.push(out);
     }
     let ssp = out_dir.join("octoftc.ssp");

@@ -7,19 +7,28 @@
 //! - `gains`: regenerates the committed default gains file (or, with `--plant`/`--out`, another
 //!   plant's) with `synth design`, run as a subprocess: xtask must not depend on `lmi`/`synth`,
 //!   whose BLAS it installs;
-//! - `fmus`: builds and packages the plant and controller FMUs into `target/fmu/`, with the SSP
-//!   file of their closed loop (`octoftc.ssp`);
+//! - `fmus`: builds and packages the plant and controller FMUs into `target/fmu/` (linux64 and
+//!   win64 binaries; `--platform linux64` for the quick Linux-only build), with the SSP file of
+//!   their closed loop (`octoftc.ssp`);
+//! - `wine-test`: the Windows binaries (FMU DLLs, `octoftc.exe`, the reliability campaign)
+//!   tested under Wine against the Linux ones (run by `test`);
 //! - `native`: writes one native closed-loop run as CSV under the FMU variable names.
 
+mod compare;
+mod cross;
 mod fmus;
 mod native;
+mod owned;
 mod paper;
+mod platform;
 mod process;
 mod setup;
 mod ssp;
 mod suite;
+mod wine;
 
 use anyhow::{Result, bail};
+use platform::Platform;
 use std::path::PathBuf;
 
 fn workspace_root() -> PathBuf {
@@ -41,7 +50,7 @@ const GAINS_TOLERANCES: [&str; 6] = [
 ];
 
 const USAGE: &str = "usage: cargo xtask <paper [--out DIR] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
-| fmus [--update-model-descriptions] | native --scenario S --controller C --out FILE.csv [--duration D]>";
+| fmus [--platform linux64,win64|all] [--update-model-descriptions] | wine-test | native --scenario S --controller C --out FILE.csv [--duration D]>";
 
 fn main() {
     if let Err(e) = run() {
@@ -69,6 +78,7 @@ fn run() -> Result<()> {
             paper::run(&root, &out)
         }
         Some("test") => suite::run(&root),
+        Some("wine-test") => wine::run(&root),
         Some("gains") => {
             let (mut plant, mut out) = (None, root.join(ftc::gains::DEFAULT_GAINS_PATH));
             let mut it = args[1..].iter();
@@ -103,12 +113,23 @@ fn run() -> Result<()> {
             Ok(())
         }
         Some("fmus") => {
-            let update = match args.get(1).map(String::as_str) {
-                None => false,
-                Some("--update-model-descriptions") => true,
-                Some(other) => bail!("unknown argument `{other}`\n{USAGE}"),
-            };
-            fmus::run(&root, update).map(|_| ())
+            let (mut update, mut platforms) = (false, Platform::defaults()?);
+            let mut it = args[1..].iter();
+            while let Some(flag) = it.next() {
+                match flag.as_str() {
+                    "--update-model-descriptions" => update = true,
+                    "--platform" => {
+                        let list = it.next().ok_or_else(|| {
+                            anyhow::anyhow!(
+                                "--platform needs a list (linux64, win64, all)\n{USAGE}"
+                            )
+                        })?;
+                        platforms = Platform::parse_list(list)?;
+                    }
+                    other => bail!("unknown argument `{other}`\n{USAGE}"),
+                }
+            }
+            fmus::run(&root, &platforms, update).map(|_| ())
         }
         Some("native") => {
             let mut native_args = native::parse(&args[1..])?;

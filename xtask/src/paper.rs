@@ -1,7 +1,8 @@
 //! `cargo xtask paper [--out DIR]`: the paper's §V-B study end to end through the FMUs.
 //!
 //! Installs what a fresh machine lacks (a C compiler for the importer's logger shim, the font
-//! the figures are drawn with), builds and packages the FMUs (`cargo xtask fmus`), builds the
+//! the figures are drawn with), builds and packages the FMUs for every platform (`cargo xtask
+//! fmus`: linux64 and win64 from x86-64 Linux), builds the
 //! runner in release mode, and runs `octoftc paper --out DIR` (default `out/paper`): the three
 //! paper scenarios × every controller through the packaged `.fmu` files, with `metrics.csv`,
 //! `report.md`, `claims.json` and the figures.
@@ -10,6 +11,7 @@ use anyhow::{Context, Result, bail};
 use std::path::Path;
 use std::process::Command;
 
+use crate::platform::Platform;
 use crate::{fmus, setup};
 
 /// What `octoftc paper` needs beyond the Rust toolchain: gcc (the `cc` crate builds
@@ -19,7 +21,7 @@ pub const PACKAGES: &[&str] = &["gcc", "fonts-dejavu-core"];
 
 pub fn run(root: &Path, out: &Path) -> Result<()> {
     setup::ensure_debian_packages(PACKAGES)?;
-    let written = fmus::run(root, false)?;
+    let written = fmus::run(root, &Platform::defaults()?, false)?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
         .args(["build", "--release", "--quiet", "-p", "octoftc"])

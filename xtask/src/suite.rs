@@ -54,7 +54,11 @@ fn is_fuzz_figure(line: &str) -> bool {
 }
 
 pub fn run(root: &Path) -> Result<()> {
-    setup::ensure_debian_packages(DEBIAN_PACKAGES)?;
+    // Everything the stages need, in one apt-get run: the cross toolchain of the win64 FMU
+    // binaries (`cargo xtask fmus` builds both platforms) and Wine for the stage that tests them.
+    let windows = crate::cross::debian_packages(&crate::platform::WIN64);
+    let packages: Vec<&str> = [DEBIAN_PACKAGES, windows, crate::wine::DEBIAN_PACKAGES].concat();
+    setup::ensure_debian_packages(&packages)?;
     let python_tests = root.join("tests/requirements.txt").exists()
         && std::fs::read_dir(root.join("tests"))?
             .flatten()
@@ -142,6 +146,12 @@ pub fn run(root: &Path) -> Result<()> {
         ]),
         is_fuzz_figure,
     )?;
+    // The win64 binaries under Wine against the linux64 ones (docs/fmi.md, "Platforms").
+    stage(
+        "wine (win64)",
+        Command::new(&cargo).args(["xtask", "wine-test"]),
+        is_wine_figure,
+    )?;
     if let Some(python) = python {
         let mut pytest = Command::new(python);
         pytest
@@ -160,14 +170,15 @@ pub fn run(root: &Path) -> Result<()> {
             s.name,
             s.outcome.elapsed.as_secs_f64()
         );
-        match aggregate_cargo_results(&s.outcome.kept) {
-            Some(total) => println!("    {total}"),
-            None => s
-                .outcome
-                .kept
-                .iter()
-                .for_each(|line| println!("    {line}")),
+        // cargo's per-binary results summed into one line, every other kept line as it is.
+        if let Some(total) = aggregate_cargo_results(&s.outcome.kept) {
+            println!("    {total}");
         }
+        s.outcome
+            .kept
+            .iter()
+            .filter(|line| !line.starts_with("test result:"))
+            .for_each(|line| println!("    {line}"));
         if !s.outcome.success {
             failed.push(s.name);
         }
@@ -176,6 +187,11 @@ pub fn run(root: &Path) -> Result<()> {
         bail!("failed: {}", failed.join(", "));
     }
     Ok(())
+}
+
+/// The Wine stage's figures: the import tables, the fuzz run, the agreement with Linux.
+fn is_wine_figure(line: &str) -> bool {
+    line.starts_with("wine ") || line.starts_with("imports of") || is_summary(line)
 }
 
 /// Sums cargo's per-binary "test result:" lines into one.

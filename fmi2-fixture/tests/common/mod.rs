@@ -181,14 +181,16 @@ pub struct Api {
     pub get_text: unsafe extern "C" fn(c_int, *mut c_char, usize) -> usize,
 }
 
-/// `target/<profile>/libfmi2_fixture.so`, next to the `deps/` folder of this test binary.
+/// `FMI2_FIXTURE_SO`, else `target/<profile>/libfmi2_fixture.so`, built once per test process
+/// (`cargo test` does not build a cdylib-only crate's library for its integration tests).
 pub fn so_path() -> PathBuf {
     if let Ok(p) = std::env::var("FMI2_FIXTURE_SO") {
         return PathBuf::from(p);
     }
-    let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().unwrap().parent().unwrap();
-    dir.join("libfmi2_fixture.so")
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| fmu_tests::cdylib("fmi2_fixture", "libfmi2_fixture.so"))
+        .clone()
 }
 
 impl Api {

@@ -1,0 +1,181 @@
+//! Results of the same run on two platforms, compared within a relative tolerance: the same
+//! structure, the same text and verdicts, every number within `tolerance`. Two builds of the
+//! same code differ only where the C runtime's maths library rounds its last bit differently
+//! (sin, cos, exp, powf), so the numbers of a stable closed loop agree to round-off, not to
+//! the bit.
+
+use anyhow::{Result, bail};
+use serde_json::Value;
+
+/// What a comparison found: the largest relative difference, where, and how many numbers.
+#[derive(Debug, Default, Clone)]
+pub struct Agreement {
+    pub max_relative: f64,
+    pub at: String,
+    pub numbers: usize,
+    pub identical_bits: bool,
+}
+
+impl Agreement {
+    fn new() -> Self {
+        Agreement {
+            identical_bits: true,
+            ..Agreement::default()
+        }
+    }
+
+    fn number(&mut self, a: f64, b: f64, at: &str, tolerance: f64) -> Result<()> {
+        self.numbers += 1;
+        if a.to_bits() == b.to_bits() {
+            return Ok(());
+        }
+        self.identical_bits = false;
+        if a.is_nan() && b.is_nan() {
+            return Ok(());
+        }
+        let scale = a.abs().max(b.abs());
+        let relative = if scale == 0.0 {
+            0.0
+        } else {
+            (a - b).abs() / scale
+        };
+        if !relative.is_finite() || relative > tolerance {
+            bail!("{at}: {a:e} against {b:e} (relative difference {relative:.3e} > {tolerance:e})");
+        }
+        if relative > self.max_relative {
+            self.max_relative = relative;
+            self.at = at.to_string();
+        }
+        Ok(())
+    }
+
+    /// Folds another comparison's figures into this one.
+    pub fn merge(&mut self, other: &Agreement) {
+        self.numbers += other.numbers;
+        self.identical_bits &= other.identical_bits;
+        if other.max_relative > self.max_relative {
+            self.max_relative = other.max_relative;
+            self.at = other.at.clone();
+        }
+    }
+}
+
+/// Two JSON documents: equal structure, strings, booleans and nulls; numbers within
+/// `tolerance` (relative).
+pub fn json(a: &str, b: &str, tolerance: f64) -> Result<Agreement> {
+    let (a, b): (Value, Value) = (serde_json::from_str(a)?, serde_json::from_str(b)?);
+    let mut agreement = Agreement::new();
+    walk(&a, &b, "$", tolerance, &mut agreement)?;
+    Ok(agreement)
+}
+
+fn walk(a: &Value, b: &Value, at: &str, tolerance: f64, out: &mut Agreement) -> Result<()> {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64(), y.as_f64());
+            match (x, y) {
+                (Some(x), Some(y)) => out.number(x, y, at, tolerance),
+                _ => bail!("{at}: {a} against {b}"),
+            }
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            let keys = |m: &serde_json::Map<String, Value>| m.keys().cloned().collect::<Vec<_>>();
+            if keys(x) != keys(y) {
+                bail!("{at}: keys {:?} against {:?}", keys(x), keys(y));
+            }
+            for (k, v) in x {
+                walk(v, &y[k], &format!("{at}.{k}"), tolerance, out)?;
+            }
+            Ok(())
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            if x.len() != y.len() {
+                bail!("{at}: {} elements against {}", x.len(), y.len());
+            }
+            for (i, (v, w)) in x.iter().zip(y).enumerate() {
+                walk(v, w, &format!("{at}[{i}]"), tolerance, out)?;
+            }
+            Ok(())
+        }
+        _ if a == b => Ok(()),
+        _ => bail!("{at}: {a} against {b}"),
+    }
+}
+
+/// Two CSV texts: the same header and the same rows; cells that parse as numbers within
+/// `tolerance`, every other cell equal.
+pub fn csv(a: &str, b: &str, tolerance: f64) -> Result<Agreement> {
+    let (rows_a, rows_b): (Vec<&str>, Vec<&str>) = (a.lines().collect(), b.lines().collect());
+    if rows_a.len() != rows_b.len() {
+        bail!("{} lines against {}", rows_a.len(), rows_b.len());
+    }
+    let header: Vec<&str> = rows_a
+        .first()
+        .map(|h| h.split(',').collect())
+        .unwrap_or_default();
+    let mut agreement = Agreement::new();
+    for (line, (ra, rb)) in rows_a.iter().zip(&rows_b).enumerate() {
+        let (ca, cb): (Vec<&str>, Vec<&str>) = (ra.split(',').collect(), rb.split(',').collect());
+        if ca.len() != cb.len() {
+            bail!("line {}: {} cells against {}", line + 1, ca.len(), cb.len());
+        }
+        for (col, (x, y)) in ca.iter().zip(&cb).enumerate() {
+            let at = format!(
+                "line {} column {}",
+                line + 1,
+                header.get(col).copied().unwrap_or("?")
+            );
+            match (x.parse::<f64>(), y.parse::<f64>()) {
+                (Ok(x), Ok(y)) => agreement.number(x, y, &at, tolerance)?,
+                _ if x == y => {}
+                _ => bail!("{at}: {x:?} against {y:?}"),
+            }
+        }
+    }
+    Ok(agreement)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_within_the_tolerance_agree_and_report_the_largest_gap() {
+        let a = r#"{"rms": {"z": 0.028, "phi": 0.00375}, "stable": true, "t10": null}"#;
+        let b = r#"{"rms": {"z": 0.028000000000001, "phi": 0.00375}, "stable": true, "t10": null}"#;
+        let agreement = json(a, b, 1e-9).unwrap();
+        assert!(!agreement.identical_bits);
+        assert_eq!(agreement.numbers, 2);
+        assert_eq!(agreement.at, "$.rms.z");
+        assert!(agreement.max_relative > 1e-14 && agreement.max_relative < 1e-12);
+        assert!(json(a, a, 0.0).unwrap().identical_bits);
+    }
+
+    #[test]
+    fn differences_beyond_the_tolerance_or_in_kind_are_named() {
+        let base = r#"{"rms": {"z": 0.028}, "stable": true}"#;
+        let e = json(base, r#"{"rms": {"z": 0.029}, "stable": true}"#, 1e-9).unwrap_err();
+        assert!(e.to_string().contains("$.rms.z"), "{e}");
+        let e = json(base, r#"{"rms": {"z": 0.028}, "stable": false}"#, 1e-9).unwrap_err();
+        assert!(e.to_string().contains("$.stable"), "{e}");
+        let e = json(base, r#"{"rms": {"x": 0.028}, "stable": true}"#, 1e-9).unwrap_err();
+        assert!(e.to_string().contains("keys"), "{e}");
+    }
+
+    #[test]
+    fn csv_cells_compare_as_numbers_or_as_text() {
+        let a = "scenario,controller,rms_z\nactuator,proposed,0.0128\n";
+        let b = "scenario,controller,rms_z\nactuator,proposed,0.01280000000001\n";
+        assert!(csv(a, b, 1e-9).is_ok());
+        let e = csv(a, "scenario,controller,rms_z\nactuator,ftc2,0.0128\n", 1e-9).unwrap_err();
+        assert!(e.to_string().contains("controller"), "{e}");
+        let e = csv(
+            a,
+            "scenario,controller,rms_z\nactuator,proposed,0.0129\n",
+            1e-9,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("rms_z"), "{e}");
+        assert!(csv(a, "scenario,controller,rms_z\n", 1e-9).is_err());
+    }
+}

@@ -1,0 +1,115 @@
+//! Cross builds for the platforms rustup cannot add here (no downloads): Debian's own Rust
+//! (`rustc-web`/`cargo-web`, with the standard library's sources in `rust-web-src`, where that
+//! rustc's sysroot looks for them) builds the standard library for the target itself
+//! (`-Zbuild-std`, allowed on a stable compiler by `RUSTC_BOOTSTRAP=1`), linked by Debian's
+//! cross gcc. The Linux build stays on the project's own toolchain; only the cross artefacts
+//! come from Debian's compiler, in a target directory of their own (`target/cross`), so the two
+//! compilers never share build outputs. The standard library is built once per profile and
+//! then cached there: every cross build is `--release`, tests included.
+
+use anyhow::{Result, bail};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::platform::Platform;
+
+/// Debian's compiler and cargo (not rustup's proxies in `~/.cargo/bin`).
+const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
+const DEBIAN_CARGO: &str = "/usr/bin/cargo";
+
+/// The Debian packages of the cross toolchain for `platform` (empty for a native build).
+pub fn debian_packages(platform: &Platform) -> &'static [&'static str] {
+    match platform.cross_target {
+        Some("x86_64-win7-windows-gnu") => &[
+            "rustc-web",
+            "cargo-web",
+            "rust-web-src",
+            "gcc-mingw-w64-x86-64",
+        ],
+        _ => &[],
+    }
+}
+
+/// The cross gcc's prefix for `platform` (`x86_64-w64-mingw32`): its `-gcc` links, its
+/// `-strip` and `-objdump` read the binaries.
+pub fn binutils_prefix(platform: &Platform) -> Result<&'static str> {
+    match platform.cross_target {
+        Some("x86_64-win7-windows-gnu") => Ok("x86_64-w64-mingw32"),
+        other => bail!("no cross toolchain for {other:?}"),
+    }
+}
+
+/// `target/cross` (under `CARGO_TARGET_DIR` if set).
+pub fn target_dir(root: &Path) -> PathBuf {
+    crate::fmus::target_dir(root).join("cross")
+}
+
+/// Where the release artefacts of `platform` land.
+pub fn artefact_dir(root: &Path, platform: &Platform) -> Result<PathBuf> {
+    let triple = triple(platform)?;
+    Ok(target_dir(root).join(triple).join("release"))
+}
+
+fn triple(platform: &Platform) -> Result<&'static str> {
+    platform
+        .cross_target
+        .ok_or_else(|| anyhow::anyhow!("{} is built natively", platform.fmi2_folder))
+}
+
+/// `cargo <subcommand> --release` for `platform` with Debian's toolchain; the caller adds the
+/// packages and any runner.
+pub fn cargo(root: &Path, platform: &Platform, subcommand: &str) -> Result<Command> {
+    crate::setup::ensure_debian_packages(debian_packages(platform))?;
+    let triple = triple(platform)?;
+    let prefix = binutils_prefix(platform)?;
+    let env_triple = triple.replace('-', "_");
+    let mut command = Command::new(DEBIAN_CARGO);
+    command
+        .arg(subcommand)
+        .args([
+            "--release",
+            "-Zbuild-std=std,panic_unwind",
+            "--target",
+            triple,
+        ])
+        .arg("--target-dir")
+        .arg(target_dir(root))
+        .current_dir(root)
+        // rustup's environment must not leak into Debian's cargo.
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("RUSTC_WRAPPER")
+        .env_remove("RUSTFLAGS")
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .env("RUSTC", DEBIAN_RUSTC)
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env(
+            format!("CARGO_TARGET_{}_LINKER", env_triple.to_uppercase()),
+            format!("{prefix}-gcc"),
+        )
+        .env(format!("CC_{env_triple}"), format!("{prefix}-gcc"))
+        .env(format!("AR_{env_triple}"), format!("{prefix}-ar"));
+    Ok(command)
+}
+
+/// Builds `packages` (release) for `platform`.
+pub fn build(root: &Path, platform: &Platform, packages: &[&str]) -> Result<()> {
+    let mut command = cargo(root, platform, "build")?;
+    command.arg("--quiet");
+    for p in packages {
+        command.args(["-p", p]);
+    }
+    println!(
+        "xtask: cross-building {packages:?} for {} with Debian's rustc (the standard library \
+         is built once, then cached in {})",
+        platform.fmi2_folder,
+        target_dir(root).display()
+    );
+    let status = command.status()?;
+    if !status.success() {
+        bail!(
+            "the {} cross build of {packages:?} failed ({status})",
+            platform.fmi2_folder
+        );
+    }
+    Ok(())
+}

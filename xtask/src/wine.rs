@@ -1,0 +1,378 @@
+//! `cargo xtask wine-test`: the Windows binaries tested on this Linux machine under Wine
+//! (issue 10; docs/fmi.md, "Platforms"). `cargo xtask test` runs it as one stage.
+//!
+//! 1. The packaged FMUs (both platforms) and the Windows builds of `octoftc.exe` and the
+//!    reliability campaign (`fuzz-campaign.exe`, the `paths` and `hostile` tests).
+//! 2. Each shipped DLL and `octoftc.exe` import only DLLs every Windows has
+//!    ([`SYSTEM_DLLS`], read with the cross binutils' `objdump -p`).
+//! 3. A Wine server of its own (its own prefix under `target/wine`), started in the foreground
+//!    and stopped by its pid on every way out ([`crate::owned`]).
+//! 4. Under Wine: the `fmi2` crate's unit tests (the URI decoding among them, now with the
+//!    Windows convention as the host's), the `paths` test (gains_file as `C:\…`, `C:/…`,
+//!    `file:///C:/…`; a resource location under a folder with spaces and non-ASCII letters)
+//!    and the hostile-input cases through the win64 DLLs; the seeded call-sequence fuzzer
+//!    against the win64 DLLs, 0 violations.
+//! 5. `octoftc.exe run` of `actuator_sensor` with every controller and one `octoftc.exe paper`,
+//!    through the win64 DLLs, against the same commands of the Linux runner through the
+//!    linux64 binaries: every metric within [`TOLERANCE`], the largest difference printed.
+
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use crate::compare::{self, Agreement};
+use crate::owned::OwnedProcess;
+use crate::platform::{LINUX64, WIN64};
+use crate::{cross, fmus, setup};
+
+/// Debian's Wine (64-bit only: the DLLs are x86-64).
+pub const DEBIAN_PACKAGES: &[&str] = &["wine64"];
+/// The `wine64` launcher of Debian's `wine64` package (not on PATH) and its server.
+const WINE: &str = "/usr/lib/wine/wine64";
+const WINESERVER: &str = "/usr/lib/wine/wineserver64";
+
+/// DLLs every Windows 7–11 installation has. Anything else (`libgcc_s_seh-1.dll`,
+/// `libwinpthread-1.dll`, a Visual C++ runtime, `bcryptprimitives.dll`, api-set DLLs) would make
+/// `LoadLibrary` fail on some user's machine.
+pub const SYSTEM_DLLS: &[&str] = &[
+    "kernel32.dll",
+    "ntdll.dll",
+    "msvcrt.dll",
+    "advapi32.dll",
+    "userenv.dll",
+    "ws2_32.dll",
+    "bcrypt.dll",
+    "user32.dll",
+    "shell32.dll",
+    "ole32.dll",
+    "oleaut32.dll",
+    "secur32.dll",
+    "crypt32.dll",
+];
+
+/// Relative tolerance between a metric of the Windows run and of the Linux run. Both run the
+/// same Rust code on the same inputs in the same order; they differ only where mingw's C
+/// runtime and glibc round a transcendental function's last bit differently (measured: about
+/// 1e-12 relative after 25 s of closed loop). 1e-9 is three orders above that and six below the
+/// precision any metric is reported or judged with (the report prints 3–4 significant digits),
+/// so it can only fail on a real difference of behaviour.
+pub const TOLERANCE: f64 = 1e-9;
+
+/// The fuzz smoke run under Wine: seed, programs and the time cap.
+const FUZZ_SEED: &str = "20261218";
+const FUZZ_PROGRAMS: &str = "10000";
+const FUZZ_CAP_SECONDS: &str = "120";
+
+const CONTROLLERS: [&str; 6] = [
+    "proposed",
+    "proposed-nosmc",
+    "proposed-augmented",
+    "ftc1",
+    "ftc2",
+    "nominal",
+];
+
+/// `Z:\…`: how a Windows program under Wine sees an absolute Linux path.
+pub fn windows_path(path: &Path) -> String {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    format!("Z:{}", absolute.display()).replace('/', "\\")
+}
+
+struct Wine {
+    prefix: PathBuf,
+    _server: OwnedProcess,
+}
+
+impl Wine {
+    /// A Wine server of our own for `prefix`, in the foreground, so its pid is ours.
+    fn start(prefix: &Path) -> Result<Wine> {
+        std::fs::create_dir_all(prefix)?;
+        let mut server = OwnedProcess::spawn(
+            "wineserver",
+            Command::new(WINESERVER)
+                .args(["--foreground", "--persistent"])
+                .env("WINEPREFIX", prefix),
+        )?;
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        if let Some(status) = server.exited() {
+            bail!(
+                "wineserver exited at once ({status}): is another one running for {}?",
+                prefix.display()
+            );
+        }
+        println!("xtask: wineserver started (pid {})", server.pid());
+        Ok(Wine {
+            prefix: prefix.to_path_buf(),
+            _server: server,
+        })
+    }
+
+    /// `command` with this Wine's environment.
+    fn env<'c>(&self, command: &'c mut Command) -> &'c mut Command {
+        command
+            .env("WINEPREFIX", &self.prefix)
+            .env("WINEDEBUG", "-all")
+            // No Mono or Gecko installer dialogs when the prefix is created.
+            .env("WINEDLLOVERRIDES", "mscoree,mshtml=")
+            .env("WINESERVER", WINESERVER)
+    }
+
+    /// `wine64 program args…`, checked.
+    fn run(&self, program: &Path, args: &[String], extra_env: &[(&str, String)]) -> Result<()> {
+        let mut command = Command::new(WINE);
+        self.env(&mut command).arg(program).args(args);
+        for (k, v) in extra_env {
+            command.env(k, v);
+        }
+        let out = command
+            .output()
+            .with_context(|| format!("cannot run {WINE}"))?;
+        if !out.status.success() {
+            bail!(
+                "{} {} failed under Wine ({}):\n{}{}",
+                program.display(),
+                args.join(" "),
+                out.status,
+                String::from_utf8_lossy(&out.stdout),
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        Ok(())
+    }
+}
+
+/// The DLL names a PE file imports (`objdump -p`'s "DLL Name:" lines), lower-cased.
+pub fn imported_dlls(binary: &Path) -> Result<Vec<String>> {
+    let objdump = format!("{}-objdump", cross::binutils_prefix(&WIN64)?);
+    let out = Command::new(&objdump)
+        .arg("-p")
+        .arg(binary)
+        .output()
+        .with_context(|| format!("cannot run {objdump}"))?;
+    if !out.status.success() {
+        bail!("{objdump} -p {} failed", binary.display());
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    let dlls: Vec<String> = text
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("DLL Name:"))
+        .map(|n| n.trim().to_ascii_lowercase())
+        .collect();
+    if dlls.is_empty() {
+        bail!("no imports parsed from {objdump} -p {}", binary.display());
+    }
+    Ok(dlls)
+}
+
+fn check_imports(binary: &Path) -> Result<Vec<String>> {
+    let dlls = imported_dlls(binary)?;
+    let foreign: Vec<&String> = dlls
+        .iter()
+        .filter(|d| !SYSTEM_DLLS.contains(&d.as_str()))
+        .collect();
+    if !foreign.is_empty() {
+        bail!(
+            "{} imports {foreign:?}, which not every Windows has (allowed: {SYSTEM_DLLS:?})",
+            binary.display()
+        );
+    }
+    Ok(dlls)
+}
+
+/// `binaries/win64/<id>.dll` of a packaged FMU, unpacked into `dir`.
+fn unpack_dll(fmu: &Path, model_identifier: &str, dir: &Path) -> Result<PathBuf> {
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu)?)?;
+    let entry = format!("binaries/{}/{model_identifier}.dll", WIN64.fmi2_folder);
+    let mut file = archive
+        .by_name(&entry)
+        .with_context(|| format!("{} has no {entry}", fmu.display()))?;
+    let out = dir.join(format!("{model_identifier}.dll"));
+    std::io::copy(&mut file, &mut std::fs::File::create(&out)?)?;
+    Ok(out)
+}
+
+pub fn run(root: &Path) -> Result<()> {
+    let started = Instant::now();
+    setup::ensure_debian_packages(DEBIAN_PACKAGES)?;
+    let fmus = fmus::run(root, &[LINUX64, WIN64], false)?;
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(&cargo)
+        .args(["build", "--release", "--quiet", "-p", "octoftc"])
+        .current_dir(root)
+        .status()?;
+    if !status.success() {
+        bail!("cargo build --release -p octoftc failed");
+    }
+    cross::build(root, &WIN64, &["octoftc", "reliability"])?;
+    let windows_bin = cross::artefact_dir(root, &WIN64)?;
+    let octoftc_exe = windows_bin.join(WIN64.executable_file("octoftc"));
+    let fuzz_exe = windows_bin.join(WIN64.executable_file("fuzz-campaign"));
+    println!(
+        "xtask: built {} ({:.0} s so far)",
+        octoftc_exe.display(),
+        started.elapsed().as_secs_f64()
+    );
+
+    let scratch = tempfile::tempdir()?;
+    let dlls = [
+        unpack_dll(&fmus[0], fmus::FMUS[0].model_identifier, scratch.path())?,
+        unpack_dll(&fmus[1], fmus::FMUS[1].model_identifier, scratch.path())?,
+    ];
+    for binary in dlls.iter().chain([&octoftc_exe]) {
+        let imports = check_imports(binary)?;
+        println!("imports of {}: {}", binary.display(), imports.join(", "));
+    }
+
+    let wine = Wine::start(&fmus::target_dir(root).join("wine"))?;
+    let dll_env = [
+        ("OCTOFTC_PLANT_SO", windows_path(&dlls[0])),
+        ("OCTOFTC_FTC_SO", windows_path(&dlls[1])),
+    ];
+
+    // The Windows builds of the unit and ABI tests, run by cargo through Wine.
+    for (package, tests) in [
+        ("fmi2", &["--lib"][..]),
+        ("reliability", &["--test", "paths", "--test", "hostile"][..]),
+    ] {
+        let mut command = cross::cargo(root, &WIN64, "test")?;
+        command
+            .args(["-p", package])
+            .args(tests)
+            .env("CARGO_TARGET_X86_64_WIN7_WINDOWS_GNU_RUNNER", WINE);
+        wine.env(&mut command);
+        for (k, v) in &dll_env {
+            command.env(k, v);
+        }
+        let status = command.status()?;
+        if !status.success() {
+            bail!("the Windows build of {package}'s tests {tests:?} failed under Wine");
+        }
+    }
+
+    let fuzz_started = Instant::now();
+    wine.run(
+        &fuzz_exe,
+        &[
+            "--seed".into(),
+            FUZZ_SEED.into(),
+            "--programs".into(),
+            FUZZ_PROGRAMS.into(),
+            "--seconds".into(),
+            FUZZ_CAP_SECONDS.into(),
+        ],
+        &dll_env,
+    )?;
+    println!(
+        "wine fuzz smoke: {FUZZ_PROGRAMS} programs (seed {FUZZ_SEED}) through the win64 DLLs in {:.1} s, 0 violations",
+        fuzz_started.elapsed().as_secs_f64()
+    );
+
+    let linux_octoftc = fmus::target_dir(root).join("release/octoftc");
+    let fmu_args = |windows: bool| -> Vec<String> {
+        let p = |f: &Path| {
+            if windows {
+                windows_path(f)
+            } else {
+                f.display().to_string()
+            }
+        };
+        vec![
+            "--plant-fmu".into(),
+            p(&fmus[0]),
+            "--controller-fmu".into(),
+            p(&fmus[1]),
+        ]
+    };
+    let both = |args: &[String], out: &str| -> Result<(PathBuf, PathBuf)> {
+        let linux_out = scratch.path().join(format!("linux-{out}"));
+        let windows_out = scratch.path().join(format!("windows-{out}"));
+        let mut linux_args = args.to_vec();
+        linux_args.extend(fmu_args(false));
+        linux_args.extend(["--out".into(), linux_out.display().to_string()]);
+        let o = Command::new(&linux_octoftc).args(&linux_args).output()?;
+        if !o.status.success() {
+            bail!(
+                "octoftc {} failed: {}",
+                linux_args.join(" "),
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        let mut windows_args = args.to_vec();
+        windows_args.extend(fmu_args(true));
+        windows_args.extend(["--out".into(), windows_path(&windows_out)]);
+        let font = windows_path(Path::new("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"));
+        wine.run(&octoftc_exe, &windows_args, &[("OCTOFTC_FONT", font)])?;
+        Ok((linux_out, windows_out))
+    };
+    let read = |p: PathBuf| {
+        std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
+    };
+
+    let mut overall = Agreement::default();
+    overall.identical_bits = true;
+    for controller in CONTROLLERS {
+        let args: Vec<String> = [
+            "run",
+            "--scenario",
+            "actuator_sensor",
+            "--controller",
+            controller,
+            "--trace-every",
+            "0",
+        ]
+        .map(String::from)
+        .to_vec();
+        let (l, w) = both(&args, controller)?;
+        let agreement = compare::json(
+            &read(l.join("metrics.json"))?,
+            &read(w.join("metrics.json"))?,
+            TOLERANCE,
+        )
+        .with_context(|| {
+            format!("metrics.json of actuator_sensor / {controller}: Windows against Linux")
+        })?;
+        println!(
+            "wine run actuator_sensor/{controller}: {} metrics, {}",
+            agreement.numbers,
+            describe(&agreement)
+        );
+        overall.merge(&agreement);
+    }
+    let paper_started = Instant::now();
+    let (l, w) = both(&["paper".into()], "paper")?;
+    for file in ["metrics.csv", "claims.json"] {
+        let (a, b) = (read(l.join(file))?, read(w.join(file))?);
+        let agreement = if file.ends_with(".csv") {
+            compare::csv(&a, &b, TOLERANCE)
+        } else {
+            compare::json(&a, &b, TOLERANCE)
+        }
+        .with_context(|| format!("paper {file}: Windows against Linux"))?;
+        println!(
+            "wine paper {file}: {} numbers, {}",
+            agreement.numbers,
+            describe(&agreement)
+        );
+        overall.merge(&agreement);
+    }
+    println!(
+        "wine figures: octoftc.exe through the win64 DLLs against octoftc through linux64: {} numbers, {} (tolerance {TOLERANCE:e}); paper {:.1} s; stage {:.0} s",
+        overall.numbers,
+        describe(&overall),
+        paper_started.elapsed().as_secs_f64(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn describe(a: &Agreement) -> String {
+    if a.identical_bits {
+        "bit-identical".into()
+    } else {
+        format!(
+            "largest relative difference {:.2e} ({})",
+            a.max_relative, a.at
+        )
+    }
+}
