@@ -9,8 +9,10 @@
 //!   whose BLAS it installs;
 //! - `fmus`: builds and packages the plant and controller FMUs into `target/fmu/`, with the SSP
 //!   file of their closed loop (`octoftc.ssp`);
-//! - `native`: writes one native closed-loop run as CSV under the FMU variable names.
+//! - `native`: writes one native closed-loop run as CSV under the FMU variable names;
+//! - `cluster-test`: runs the Slurm job array of docs/cluster.md on a one-node Slurm of its own.
 
+mod cluster;
 mod fmus;
 mod native;
 mod paper;
@@ -41,7 +43,7 @@ const GAINS_TOLERANCES: [&str; 6] = [
 ];
 
 const USAGE: &str = "usage: cargo xtask <paper [--out DIR] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
-| fmus [--update-model-descriptions] | native --scenario S --controller C --out FILE.csv [--duration D]>";
+| fmus [--update-model-descriptions] | native --scenario S --controller C --out FILE.csv [--duration D] | cluster-test>";
 
 fn main() {
     if let Err(e) = run() {
@@ -115,6 +117,7 @@ fn run() -> Result<()> {
             native_args.out = caller_dir.join(&native_args.out);
             native::run(&native_args)
         }
+        Some("cluster-test") => cluster::run(&root),
         Some(other) => bail!("unknown command `{other}`\n{USAGE}"),
         None => bail!("{USAGE}"),
     }

@@ -17,7 +17,9 @@ use crate::{fmus, setup};
 /// ab_glyph: no fontconfig/freetype).
 pub const PACKAGES: &[&str] = &["gcc", "fonts-dejavu-core"];
 
-pub fn run(root: &Path, out: &Path) -> Result<()> {
+/// Installs [`PACKAGES`], builds and packages the FMUs and builds the release runner; returns
+/// the two FMUs (plant, controller) and the runner binary.
+pub fn build(root: &Path) -> Result<(Vec<std::path::PathBuf>, std::path::PathBuf)> {
     setup::ensure_debian_packages(PACKAGES)?;
     let written = fmus::run(root, false)?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
@@ -29,7 +31,11 @@ pub fn run(root: &Path, out: &Path) -> Result<()> {
     if !status.success() {
         bail!("cargo build --release -p octoftc failed");
     }
-    let binary = fmus::target_dir(root).join("release/octoftc");
+    Ok((written, fmus::target_dir(root).join("release/octoftc")))
+}
+
+pub fn run(root: &Path, out: &Path) -> Result<()> {
+    let (written, binary) = build(root)?;
     let status = Command::new(&binary)
         .arg("paper")
         .arg("--plant-fmu")

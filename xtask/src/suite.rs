@@ -150,6 +150,12 @@ pub fn run(root: &Path) -> Result<()> {
         with_fmus(&mut pytest);
         stage("pytest", &mut pytest, is_summary)?;
     }
+    // The Slurm job array of docs/cluster.md on a one-node Slurm of its own (issue 13).
+    stage(
+        "cluster-test",
+        Command::new(&cargo).args(["xtask", "cluster-test"]),
+        |l| l.starts_with("cluster figures:") || l.starts_with("cluster-test: SKIPPED"),
+    )?;
 
     println!("\n==> summary");
     let mut failed = Vec::new();
