@@ -86,8 +86,12 @@ pub fn run(root: &Path) -> Result<()> {
 
     let started = Instant::now();
     let reference = work.join("reference");
-    run_bounded(&mut reference_sweep(&install, &reference), work, SWEEP_LIMIT)
-        .context("the one-machine sweep")?;
+    run_bounded(
+        &mut reference_sweep(&install, &reference),
+        work,
+        SWEEP_LIMIT,
+    )
+    .context("the one-machine sweep")?;
     let one_machine = started.elapsed();
 
     let slurm_dir = work.join("slurm");
@@ -180,7 +184,10 @@ impl Submit {
                     merge: merge.to_string(),
                 })
             }
-            _ => bail!("submit.sh printed `{}`, not `array ID merge ID`", printed.trim()),
+            _ => bail!(
+                "submit.sh printed `{}`, not `array ID merge ID`",
+                printed.trim()
+            ),
         }
     }
 }
@@ -258,7 +265,11 @@ fn expect_merge_blocked(cluster: &mut Cluster, jobs: &Jobs) -> Result<()> {
             "COMPLETED"
         };
         if task.state != expected {
-            bail!("array task {:?} is {}, expected {expected}", task.task, task.state);
+            bail!(
+                "array task {:?} is {}, expected {expected}",
+                task.task,
+                task.state
+            );
         }
     }
     // slurmctld re-evaluates dependencies on its scheduling passes: wait for the verdict.
@@ -310,7 +321,8 @@ fn expect_missing_shard(install: &Path, out: &Path, work: &Path) -> Result<()> {
 fn compare(merged: &Path, reference: &Path) -> Result<()> {
     for name in COMPARED {
         let read = |dir: &Path| {
-            std::fs::read(dir.join(name)).with_context(|| format!("reading {}", dir.join(name).display()))
+            std::fs::read(dir.join(name))
+                .with_context(|| format!("reading {}", dir.join(name).display()))
         };
         let (a, b) = (read(merged)?, read(reference)?);
         if a != b {
@@ -318,7 +330,10 @@ fn compare(merged: &Path, reference: &Path) -> Result<()> {
                 .split(|&c| c == b'\n')
                 .zip(b.split(|&c| c == b'\n'))
                 .position(|(x, y)| x != y)
-                .map_or_else(|| "a prefix of the other".to_string(), |i| format!("line {}", i + 1));
+                .map_or_else(
+                    || "a prefix of the other".to_string(),
+                    |i| format!("line {}", i + 1),
+                );
             bail!(
                 "{name}: the cluster's ({} bytes) differs from one machine's ({} bytes) at {line}",
                 a.len(),
@@ -350,11 +365,15 @@ fn run_bounded(command: &mut Command, work: &Path, limit: Duration) -> Result<()
             child.kill()?;
             child.wait()?;
             interrupt::check()?;
-            bail!("{program} still running after {} s; killed", limit.as_secs());
+            bail!(
+                "{program} still running after {} s; killed",
+                limit.as_secs()
+            );
         }
         std::thread::sleep(Duration::from_millis(100));
     };
     if !status.success() {
+        interrupt::check()?; // a Ctrl-C at the terminal reaches the child too
         bail!("{program} failed ({status}):\n{}", tail(&log));
     }
     Ok(())
@@ -376,7 +395,10 @@ mod tests {
             };
             let path = path.trim_end_matches("-->").trim().to_string();
             let fence = lines.next().unwrap_or_default();
-            assert!(fence.starts_with("```"), "{path}: no fenced block after its marker");
+            assert!(
+                fence.starts_with("```"),
+                "{path}: no fenced block after its marker"
+            );
             let content: String = lines
                 .by_ref()
                 .take_while(|l| l.trim_end() != "```")
@@ -398,10 +420,16 @@ mod tests {
         shipped.sort();
         let mut named: Vec<String> = quoted.iter().map(|(p, _)| p.clone()).collect();
         named.sort();
-        assert_eq!(named, shipped, "docs/cluster.md must quote each file of cluster/ once");
+        assert_eq!(
+            named, shipped,
+            "docs/cluster.md must quote each file of cluster/ once"
+        );
         for (path, content) in quoted {
             let file = std::fs::read_to_string(root.join(&path)).unwrap();
-            assert!(content == file, "docs/cluster.md's copy of {path} differs from the file");
+            assert!(
+                content == file,
+                "docs/cluster.md's copy of {path} differs from the file"
+            );
         }
     }
 

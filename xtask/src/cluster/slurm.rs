@@ -65,7 +65,14 @@ impl Cluster {
         let socket = dir.join("munge.socket");
         std::fs::write(
             &conf,
-            slurm_conf(dir, &socket, &controller_host()?, cpus, memory, free_ports()?),
+            slurm_conf(
+                dir,
+                &socket,
+                &controller_host()?,
+                cpus,
+                memory,
+                free_ports()?,
+            ),
         )?;
         write_munge_key(&dir.join("munge.key"))?;
 
@@ -86,12 +93,18 @@ impl Cluster {
             .arg(format!("--log-file={}", dir.join("munged.log").display()))
             .arg(format!("--seed-file={}", dir.join("munged.seed").display()));
         cluster.spawn("munged", munged)?;
-        cluster.wait_until("munged's socket", IDLE_LIMIT, |_| Ok(socket.exists().then_some(())))?;
+        cluster.wait_until("munged's socket", IDLE_LIMIT, |_| {
+            Ok(socket.exists().then_some(()))
+        })?;
         let mut slurmctld = Command::new("slurmctld");
         slurmctld.arg("-D").arg("-f").arg(&cluster.conf);
         cluster.spawn("slurmctld", slurmctld)?;
         let mut slurmd = Command::new("slurmd");
-        slurmd.arg("-D").arg("-f").arg(&cluster.conf).args(["-N", NODE]);
+        slurmd
+            .arg("-D")
+            .arg("-f")
+            .arg(&cluster.conf)
+            .args(["-N", NODE]);
         cluster.spawn("slurmd", slurmd)?;
         cluster.wait_until("the node to be idle in sinfo", IDLE_LIMIT, |cluster| {
             // Fails while slurmctld is not listening yet: keep polling.
@@ -220,13 +233,17 @@ impl Cluster {
         command_output(self.client("scancel").args(&jobs))?;
         let start = Instant::now();
         while start.elapsed() < STOP_LIMIT {
-            let running = command_output(self.client("squeue").args(["-h", "-t", "R,CG", "-o", "%A"]))?;
+            let running =
+                command_output(self.client("squeue").args(["-h", "-t", "R,CG", "-o", "%A"]))?;
             if running.trim().is_empty() {
                 return Ok(());
             }
             std::thread::sleep(POLL);
         }
-        bail!("jobs still running {} s after scancel", STOP_LIMIT.as_secs())
+        bail!(
+            "jobs still running {} s after scancel",
+            STOP_LIMIT.as_secs()
+        )
     }
 }
 
@@ -255,7 +272,10 @@ fn stop_child(child: &mut Child) -> Result<()> {
     }
     child.kill()?;
     child.wait()?;
-    bail!("pid {pid} ignored SIGTERM for {} s; killed", STOP_LIMIT.as_secs())
+    bail!(
+        "pid {pid} ignored SIGTERM for {} s; killed",
+        STOP_LIMIT.as_secs()
+    )
 }
 
 /// Kills and reaps this process's children that it did not start itself: the job steps and job
@@ -358,7 +378,7 @@ fn controller_host() -> Result<String> {
 /// The node's memory as slurmd measures it (`slurmd -C`): configuring more would drain the
 /// node, and the scripts' `--mem` must fit.
 fn real_memory() -> Result<u64> {
-    let line = command_output(&mut Command::new("slurmd").arg("-C"))?;
+    let line = command_output(Command::new("slurmd").arg("-C"))?;
     line.split_whitespace()
         .find_map(|field| field.strip_prefix("RealMemory="))
         .and_then(|m| m.parse().ok())
@@ -384,7 +404,7 @@ fn write_munge_key(path: &Path) -> Result<()> {
         .with_context(|| format!("creating {}", path.display()))?;
     std::io::Write::write_all(&mut file, &key)?;
     let id = |flag: &str| -> Result<u32> {
-        command_output(&mut Command::new("id").args([flag, "munge"]))?
+        command_output(Command::new("id").args([flag, "munge"]))?
             .trim()
             .parse()
             .context("`id munge` printed no number")
