@@ -66,7 +66,9 @@ pub fn run(root: &Path) -> Result<()> {
     }
     setup::ensure_debian_packages(PACKAGES)?;
     interrupt::install()?;
+    let built = Instant::now();
     let (fmus, binary) = paper::build(root)?;
+    let build_time = built.elapsed();
     interrupt::check()?;
 
     // Declared before the cluster, so dropped after it: the daemons live in it.
@@ -133,13 +135,14 @@ pub fn run(root: &Path) -> Result<()> {
     println!(
         "cluster figures: {SHARDS} shards, {RUNS} runs, {} CPUs; node idle after {:.1} s; \
          merged result after {:.1} s (one machine: {:.1} s); failure path and rerun {:.1} s; \
-         {} byte-identical to the one-machine sweep",
+         {} byte-identical to the one-machine sweep; building the FMUs and the runner {:.1} s",
         cluster.cpus,
         cluster.time_to_idle.as_secs_f64(),
         to_merged.as_secs_f64(),
         one_machine.as_secs_f64(),
         failure_path.as_secs_f64(),
-        COMPARED.join(", ")
+        COMPARED.join(", "),
+        build_time.as_secs_f64()
     );
     Ok(())
 }
