@@ -28,8 +28,9 @@ const FAILING_TASK: usize = 3;
 /// The files compared byte for byte with the one-machine sweep.
 const COMPARED: [&str; 3] = ["runs.csv", "sweep.json", "summary.json"];
 
-/// Bounds of the waits (the whole stage must stay within 3 minutes on 2 cores).
-const SWEEP_LIMIT: Duration = Duration::from_secs(120);
+/// Bounds of the waits: against a hang, not a budget (a sweep takes about 15 s on 2 idle
+/// cores, 70 s on a loaded one).
+const SWEEP_LIMIT: Duration = Duration::from_secs(300);
 const STATE_LIMIT: Duration = Duration::from_secs(30);
 
 /// The sweep of `cluster/sweep.sbatch` on one machine, for the reference result. Its arguments
