@@ -12,8 +12,12 @@
 //!   their closed loop (`octoftc.ssp`);
 //! - `wine-test`: the Windows binaries (FMU DLLs, `octoftc.exe`, the reliability campaign)
 //!   tested under Wine against the Linux ones (run by `test`);
-//! - `native`: writes one native closed-loop run as CSV under the FMU variable names.
+//! - `native`: writes one native closed-loop run as CSV under the FMU variable names;
+//! - `cluster-test`: runs the Slurm job array of docs/cluster.md on a one-node Slurm of its own.
 
+// Slurm and munge are Unix daemons (and the stage uses Unix signals and process ids).
+#[cfg(unix)]
+mod cluster;
 mod compare;
 mod cross;
 mod fmus;
@@ -50,7 +54,7 @@ const GAINS_TOLERANCES: [&str; 6] = [
 ];
 
 const USAGE: &str = "usage: cargo xtask <paper [--out DIR] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
-| fmus [--platform linux64,win64|all] [--update-model-descriptions] | wine-test | native --scenario S --controller C --out FILE.csv [--duration D]>";
+| fmus [--platform linux64,win64|all] [--update-model-descriptions] | wine-test | native --scenario S --controller C --out FILE.csv [--duration D] | cluster-test>";
 
 fn main() {
     if let Err(e) = run() {
@@ -136,6 +140,10 @@ fn run() -> Result<()> {
             native_args.out = caller_dir.join(&native_args.out);
             native::run(&native_args)
         }
+        #[cfg(unix)]
+        Some("cluster-test") => cluster::run(&root),
+        #[cfg(not(unix))]
+        Some("cluster-test") => bail!("cluster-test runs Slurm, which needs a Unix host"),
         Some(other) => bail!("unknown command `{other}`\n{USAGE}"),
         None => bail!("{USAGE}"),
     }
