@@ -77,7 +77,7 @@ def octorotor_fmu_paths() -> dict:
     }
     if all(p and pathlib.Path(p).is_file() for p in given.values()):
         return {k: pathlib.Path(p) for k, p in given.items()}
-    _cargo("xtask", "fmus")
+    _cargo("xtask", "fmus", "--platform", "linux64")
     fmu_dir = _target_dir() / "fmu"
     return {"plant": fmu_dir / "octorotor_plant.fmu", "ftc": fmu_dir / "octorotor_ftc.fmu"}
 
@@ -132,7 +132,7 @@ def octoftc_ssp(octorotor_fmu_paths) -> pathlib.Path:
     """target/fmu/octoftc.ssp, written by `cargo xtask fmus` beside the FMUs."""
     path = octorotor_fmu_paths["plant"].parent / "octoftc.ssp"
     if not path.is_file():
-        _cargo("xtask", "fmus")
+        _cargo("xtask", "fmus", "--platform", "linux64")
     return path
 
 

@@ -1,6 +1,7 @@
 """The two octorotor FMUs as files: fmpy's validation, the archive layout, the shipped binaries'
 dynamic dependencies, units and descriptions, and simulate_fmu on each FMU alone."""
 
+import os
 import pathlib
 import subprocess
 import zipfile
@@ -35,7 +36,12 @@ def test_the_archive_has_the_binary_model_description_documentation_and_resource
         names = set(z.namelist())
         xml = z.read("modelDescription.xml").decode()
         doc = z.read("documentation/index.html").decode()
-        expected = {"modelDescription.xml", f"binaries/linux64/{identifier}.so", "documentation/index.html"}
+        # `cargo xtask test` packages every default platform and says which; a standalone run
+        # packages linux64 only (conftest.py).
+        platforms = os.environ.get("OCTOFTC_EXPECT_PLATFORMS", "linux64").split(",")
+        suffix = {"linux64": "so", "win64": "dll", "darwin64": "dylib"}
+        binaries = {f"binaries/{p}/{identifier}.{suffix[p]}" for p in platforms}
+        expected = {"modelDescription.xml", "documentation/index.html"} | binaries
         if identifier == "octorotor_ftc":
             expected.add("resources/gains.toml")
             assert z.read("resources/gains.toml") == (ROOT / "ftc/gains/default.toml").read_bytes()

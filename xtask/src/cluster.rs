@@ -6,7 +6,6 @@
 //! merge pending forever, `octoftc merge` by hand names the missing shard, and resubmitting
 //! only that task (as docs/cluster.md says) gives the same bytes again.
 
-mod interrupt;
 mod slurm;
 
 use anyhow::{Context, Result, bail};
@@ -14,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::{paper, setup};
+use crate::{interrupt, paper, setup};
 use slurm::{Cluster, command_output, tail};
 
 /// What the test needs beyond the build's packages.

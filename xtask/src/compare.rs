@@ -17,7 +17,7 @@ pub struct Agreement {
 }
 
 impl Agreement {
-    fn new() -> Self {
+    pub fn new() -> Self {
         Agreement {
             identical_bits: true,
             ..Agreement::default()

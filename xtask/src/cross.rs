@@ -17,6 +17,9 @@ use crate::platform::Platform;
 const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
 const DEBIAN_CARGO: &str = "/usr/bin/cargo";
 
+/// Debian's Wine (64-bit only: the Windows binaries are x86-64), which runs them here.
+pub const WINE_PACKAGES: &[&str] = &["wine64"];
+
 /// The Debian packages of the cross toolchain for `platform` (empty for a native build).
 pub fn debian_packages(platform: &Platform) -> &'static [&'static str] {
     match platform.cross_target {

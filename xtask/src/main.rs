@@ -21,7 +21,10 @@ mod cluster;
 mod compare;
 mod cross;
 mod fmus;
+#[cfg(unix)]
+mod interrupt;
 mod native;
+#[cfg(unix)]
 mod owned;
 mod paper;
 mod platform;
@@ -29,6 +32,7 @@ mod process;
 mod setup;
 mod ssp;
 mod suite;
+#[cfg(unix)]
 mod wine;
 
 use anyhow::{Result, bail};
@@ -82,7 +86,10 @@ fn run() -> Result<()> {
             paper::run(&root, &out)
         }
         Some("test") => suite::run(&root),
+        #[cfg(unix)]
         Some("wine-test") => wine::run(&root),
+        #[cfg(not(unix))]
+        Some("wine-test") => bail!("wine-test runs Wine, which needs a Linux host"),
         Some("gains") => {
             let (mut plant, mut out) = (None, root.join(ftc::gains::DEFAULT_GAINS_PATH));
             let mut it = args[1..].iter();

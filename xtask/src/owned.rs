@@ -1,103 +1,91 @@
-//! Background processes xtask starts for a test stage (a Wine server, Slurm and munge daemons)
-//! and must stop. Each is recorded by its process id when it starts and stopped by that id,
-//! never by name: when its guard drops (success, error, panic unwinding) and, for Ctrl-C or
-//! SIGTERM, by a handler that stops every recorded process before xtask exits.
+//! Background processes a test stage starts (a Wine server; Slurm's and munge's daemons) and
+//! must stop. Each is recorded by its process id and stopped by that id, never by name, when
+//! its guard is stopped or dropped: on success, on error, on a panic unwinding, and after
+//! Ctrl-C or SIGTERM ([`crate::interrupt`] turns those into an error of the stage's next wait).
+//! Each runs in a process group of its own, so a Ctrl-C at the terminal reaches xtask, which
+//! stops the processes in order, rather than the processes themselves; and on Linux it is
+//! asked to die with xtask should xtask be killed outright.
 
-use anyhow::{Context, Result};
-use std::process::{Child, Command};
-use std::sync::Mutex;
+use anyhow::{Context, Result, bail};
+use std::os::unix::process::CommandExt;
+use std::process::{Child, Command, ExitStatus};
 use std::time::{Duration, Instant};
 
-/// The process ids of every live [`OwnedProcess`], for the signal handler.
-static LIVE: Mutex<Vec<u32>> = Mutex::new(Vec::new());
+/// How long a process may take to exit after SIGTERM before it gets SIGKILL.
+const STOP_LIMIT: Duration = Duration::from_secs(10);
+const POLL: Duration = Duration::from_millis(100);
 
-/// A child process that is stopped, by its pid, when this is dropped.
+/// A child process that is stopped, by its pid, when this is stopped or dropped.
 pub struct OwnedProcess {
-    name: String,
-    child: Child,
+    pub name: &'static str,
+    child: Option<Child>,
 }
 
 impl OwnedProcess {
-    /// Starts `command` and records its pid.
-    pub fn spawn(name: &str, command: &mut Command) -> Result<OwnedProcess> {
-        install_signal_handler();
+    /// Starts `command` in its own process group.
+    pub fn spawn(name: &'static str, command: &mut Command) -> Result<OwnedProcess> {
+        command.process_group(0);
+        #[cfg(target_os = "linux")]
+        // SAFETY: prctl is async-signal-safe, so it may run between fork and exec.
+        unsafe {
+            command.pre_exec(|| {
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM, 0, 0, 0) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
         let child = command
             .spawn()
-            .with_context(|| format!("cannot start {name} ({command:?})"))?;
-        LIVE.lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push(child.id());
+            .with_context(|| format!("cannot start {name}"))?;
+        println!("xtask: started {name} (pid {})", child.id());
         Ok(OwnedProcess {
-            name: name.to_string(),
-            child,
+            name,
+            child: Some(child),
         })
     }
 
-    pub fn pid(&self) -> u32 {
-        self.child.id()
+    /// Its exit status, if it has exited already (it should not have while its stage runs).
+    pub fn exited(&mut self) -> Result<Option<ExitStatus>> {
+        match &mut self.child {
+            Some(child) => Ok(child.try_wait()?),
+            None => bail!("{} was stopped", self.name),
+        }
     }
 
-    /// Whether it has exited already (it should not have, while its stage runs).
-    pub fn exited(&mut self) -> Option<std::process::ExitStatus> {
-        self.child.try_wait().ok().flatten()
+    /// SIGTERM, then SIGKILL after [`STOP_LIMIT`]; waits for the exit either way. Idempotent.
+    pub fn stop(&mut self) -> Result<()> {
+        let Some(mut child) = self.child.take() else {
+            return Ok(());
+        };
+        if child.try_wait()?.is_some() {
+            return Ok(());
+        }
+        let pid = libc::pid_t::try_from(child.id())?;
+        // SAFETY: kill on a child that has not been waited for (so its pid is not reused).
+        unsafe { libc::kill(pid, libc::SIGTERM) };
+        let start = Instant::now();
+        while start.elapsed() < STOP_LIMIT {
+            if child.try_wait()?.is_some() {
+                println!("xtask: stopped {} (pid {pid})", self.name);
+                return Ok(());
+            }
+            std::thread::sleep(POLL);
+        }
+        child.kill()?;
+        child.wait()?;
+        bail!(
+            "{} (pid {pid}) ignored SIGTERM for {} s; killed",
+            self.name,
+            STOP_LIMIT.as_secs()
+        )
     }
 }
 
 impl Drop for OwnedProcess {
     fn drop(&mut self) {
-        let pid = self.child.id();
-        if self.child.try_wait().ok().flatten().is_none() {
-            terminate(pid);
-            let deadline = Instant::now() + Duration::from_secs(5);
-            while self.child.try_wait().ok().flatten().is_none() && Instant::now() < deadline {
-                std::thread::sleep(Duration::from_millis(50));
-            }
-            if self.child.try_wait().ok().flatten().is_none() {
-                // SIGKILL, to this pid.
-                let _ = self.child.kill();
-                let _ = self.child.wait();
-            }
-            println!("xtask: stopped {} (pid {pid})", self.name);
+        if let Err(e) = self.stop() {
+            eprintln!("xtask: {e:#}");
         }
-        LIVE.lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .retain(|p| *p != pid);
     }
-}
-
-/// SIGTERM to `pid` (a polite stop first, so a daemon can clean up its socket).
-fn terminate(pid: u32) {
-    #[cfg(unix)]
-    // SAFETY: kill(2) with a pid we started and have not reaped.
-    unsafe {
-        libc::kill(pid as libc::pid_t, libc::SIGTERM);
-    }
-    #[cfg(not(unix))]
-    let _ = pid;
-}
-
-/// On Ctrl-C or SIGTERM: stop every recorded process by its pid, then exit 130.
-fn install_signal_handler() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let installed = ctrlc::set_handler(|| {
-            let pids = LIVE.lock().unwrap_or_else(|e| e.into_inner()).clone();
-            for pid in &pids {
-                terminate(*pid);
-            }
-            std::thread::sleep(Duration::from_millis(500));
-            #[cfg(unix)]
-            for pid in &pids {
-                // SAFETY: as in `terminate`.
-                unsafe {
-                    libc::kill(*pid as libc::pid_t, libc::SIGKILL);
-                }
-            }
-            eprintln!("xtask: interrupted; stopped the processes it had started (pids {pids:?})");
-            std::process::exit(130);
-        });
-        if let Err(e) = installed {
-            eprintln!("xtask: warning: no Ctrl-C handler ({e}); stop started processes by hand");
-        }
-    });
 }

@@ -57,7 +57,7 @@ pub fn run(root: &Path) -> Result<()> {
     // Everything the stages need, in one apt-get run: the cross toolchain of the win64 FMU
     // binaries (`cargo xtask fmus` builds both platforms) and Wine for the stage that tests them.
     let windows = crate::cross::debian_packages(&crate::platform::WIN64);
-    let packages: Vec<&str> = [DEBIAN_PACKAGES, windows, crate::wine::DEBIAN_PACKAGES].concat();
+    let packages: Vec<&str> = [DEBIAN_PACKAGES, windows, crate::cross::WINE_PACKAGES].concat();
     setup::ensure_debian_packages(&packages)?;
     let python_tests = root.join("tests/requirements.txt").exists()
         && std::fs::read_dir(root.join("tests"))?
@@ -97,13 +97,6 @@ pub fn run(root: &Path) -> Result<()> {
         ]),
         is_summary,
     )?;
-    // `cargo test` does not build a cdylib-only crate's library for its integration tests,
-    // which load the FMU binaries (the fixture's, the FMUs') through the C ABI.
-    stage(
-        "cargo build --lib",
-        Command::new(&cargo).args(["build", "--workspace", "--lib"]),
-        is_summary,
-    )?;
     // The packaged FMUs, for the independent-importer test and pytest (named to both, so
     // neither packages them again).
     let packaged = stage(
@@ -112,11 +105,17 @@ pub fn run(root: &Path) -> Result<()> {
         is_summary,
     )?;
     let fmu_dir = crate::fmus::target_dir(root).join("fmu");
+    let expected_platforms = crate::platform::Platform::defaults()?
+        .iter()
+        .map(|p| p.fmi2_folder)
+        .collect::<Vec<_>>()
+        .join(",");
     let with_fmus = |command: &mut Command| {
         if packaged {
             command
                 .env("OCTOROTOR_PLANT_FMU", fmu_dir.join("octorotor_plant.fmu"))
-                .env("OCTOROTOR_FTC_FMU", fmu_dir.join("octorotor_ftc.fmu"));
+                .env("OCTOROTOR_FTC_FMU", fmu_dir.join("octorotor_ftc.fmu"))
+                .env("OCTOFTC_EXPECT_PLATFORMS", &expected_platforms);
         }
     };
     let mut cargo_test = Command::new(&cargo);

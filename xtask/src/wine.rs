@@ -23,11 +23,9 @@ use std::time::Instant;
 
 use crate::compare::{self, Agreement};
 use crate::owned::OwnedProcess;
-use crate::platform::{LINUX64, WIN64};
-use crate::{cross, fmus, setup};
+use crate::platform::WIN64;
+use crate::{cross, fmus, interrupt, paper, setup};
 
-/// Debian's Wine (64-bit only: the DLLs are x86-64).
-pub const DEBIAN_PACKAGES: &[&str] = &["wine64"];
 /// The `wine64` launcher of Debian's `wine64` package (not on PATH) and its server.
 const WINE: &str = "/usr/lib/wine/wine64";
 const WINESERVER: &str = "/usr/lib/wine/wineserver64";
@@ -95,13 +93,12 @@ impl Wine {
                 .env("WINEPREFIX", prefix),
         )?;
         std::thread::sleep(std::time::Duration::from_millis(300));
-        if let Some(status) = server.exited() {
+        if let Some(status) = server.exited()? {
             bail!(
                 "wineserver exited at once ({status}): is another one running for {}?",
                 prefix.display()
             );
         }
-        println!("xtask: wineserver started (pid {})", server.pid());
         Ok(Wine {
             prefix: prefix.to_path_buf(),
             _server: server,
@@ -128,6 +125,7 @@ impl Wine {
         let out = command
             .output()
             .with_context(|| format!("cannot run {WINE}"))?;
+        interrupt::check()?;
         if !out.status.success() {
             bail!(
                 "{} {} failed under Wine ({}):\n{}{}",
@@ -194,17 +192,13 @@ fn unpack_dll(fmu: &Path, model_identifier: &str, dir: &Path) -> Result<PathBuf>
 
 pub fn run(root: &Path) -> Result<()> {
     let started = Instant::now();
-    setup::ensure_debian_packages(DEBIAN_PACKAGES)?;
-    let fmus = fmus::run(root, &[LINUX64, WIN64], false)?;
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(&cargo)
-        .args(["build", "--release", "--quiet", "-p", "octoftc"])
-        .current_dir(root)
-        .status()?;
-    if !status.success() {
-        bail!("cargo build --release -p octoftc failed");
-    }
+    interrupt::install()?;
+    setup::ensure_debian_packages(cross::WINE_PACKAGES)?;
+    // The FMUs of every default platform (linux64 and win64 here) and the Linux runner.
+    let (fmus, linux_octoftc) = paper::build(root)?;
+    interrupt::check()?;
     cross::build(root, &WIN64, &["octoftc", "reliability"])?;
+    interrupt::check()?;
     let windows_bin = cross::artefact_dir(root, &WIN64)?;
     let octoftc_exe = windows_bin.join(WIN64.executable_file("octoftc"));
     let fuzz_exe = windows_bin.join(WIN64.executable_file("fuzz-campaign"));
@@ -245,6 +239,7 @@ pub fn run(root: &Path) -> Result<()> {
             command.env(k, v);
         }
         let status = command.status()?;
+        interrupt::check()?;
         if !status.success() {
             bail!("the Windows build of {package}'s tests {tests:?} failed under Wine");
         }
@@ -268,7 +263,6 @@ pub fn run(root: &Path) -> Result<()> {
         fuzz_started.elapsed().as_secs_f64()
     );
 
-    let linux_octoftc = fmus::target_dir(root).join("release/octoftc");
     let fmu_args = |windows: bool| -> Vec<String> {
         let p = |f: &Path| {
             if windows {
@@ -309,8 +303,7 @@ pub fn run(root: &Path) -> Result<()> {
         std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
     };
 
-    let mut overall = Agreement::default();
-    overall.identical_bits = true;
+    let mut overall = Agreement::new();
     for controller in CONTROLLERS {
         let args: Vec<String> = [
             "run",

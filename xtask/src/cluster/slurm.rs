@@ -10,12 +10,12 @@
 use anyhow::{Context, Result, bail};
 use std::io::Read as _;
 use std::os::unix::fs::{OpenOptionsExt as _, PermissionsExt as _};
-use std::os::unix::process::CommandExt as _;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use super::interrupt;
+use crate::interrupt;
+use crate::owned::OwnedProcess;
 
 /// The node's name in slurm.conf (slurmd is started with `-N` so the host's name does not matter).
 const NODE: &str = "octoftc";
@@ -26,8 +26,7 @@ const STOP_LIMIT: Duration = Duration::from_secs(10);
 const POLL: Duration = Duration::from_millis(200);
 
 struct Daemon {
-    name: &'static str,
-    child: Child,
+    process: OwnedProcess,
     /// Its stdout and stderr.
     log: PathBuf,
 }
@@ -115,9 +114,7 @@ impl Cluster {
         Ok(cluster)
     }
 
-    /// Starts a daemon in its own process group (a Ctrl-C at the terminal reaches this process,
-    /// which stops the daemons in order, rather than the daemons themselves), asked to die with
-    /// its parent should this process be killed outright.
+    /// Starts a daemon as an [`OwnedProcess`] (its own process group, dies with this process).
     fn spawn(&mut self, name: &'static str, mut command: Command) -> Result<()> {
         let log = self.dir.join(format!("{name}.out"));
         let out = std::fs::File::create(&log)?;
@@ -125,22 +122,9 @@ impl Cluster {
             .env("SLURM_CONF", &self.conf)
             .stdin(Stdio::null())
             .stdout(out.try_clone()?)
-            .stderr(out)
-            .process_group(0);
-        // SAFETY: prctl is async-signal-safe, so it may run between fork and exec.
-        unsafe {
-            command.pre_exec(|| {
-                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM, 0, 0, 0) != 0 {
-                    return Err(std::io::Error::last_os_error());
-                }
-                Ok(())
-            });
-        }
-        let child = command
-            .spawn()
-            .with_context(|| format!("cannot start {name}"))?;
-        println!("cluster-test: started {name} (pid {})", child.id());
-        self.daemons.push(Daemon { name, child, log });
+            .stderr(out);
+        let process = OwnedProcess::spawn(name, &mut command)?;
+        self.daemons.push(Daemon { process, log });
         Ok(())
     }
 
@@ -167,10 +151,10 @@ impl Cluster {
                 return Ok(value);
             }
             for daemon in &mut self.daemons {
-                if let Some(status) = daemon.child.try_wait()? {
+                if let Some(status) = daemon.process.exited()? {
                     bail!(
                         "{} exited ({status}) while waiting for {what}; its output:\n{}",
-                        daemon.name,
+                        daemon.process.name,
                         tail(&daemon.log)
                     );
                 }
@@ -190,7 +174,7 @@ impl Cluster {
     pub fn logs(&self) -> String {
         self.daemons
             .iter()
-            .map(|d| format!("--- {}:\n{}", d.name, tail(&d.log)))
+            .map(|d| format!("--- {}:\n{}", d.process.name, tail(&d.log)))
             .collect::<Vec<_>>()
             .join("\n")
     }
@@ -206,8 +190,8 @@ impl Cluster {
             problems.push(format!("cancelling the jobs: {e:#}"));
         }
         while let Some(mut daemon) = self.daemons.pop() {
-            if let Err(e) = stop_child(&mut daemon.child) {
-                problems.push(format!("{}: {e:#}", daemon.name));
+            if let Err(e) = daemon.process.stop() {
+                problems.push(format!("{e:#}"));
             }
         }
         if let Err(e) = reap_adopted() {
@@ -221,7 +205,7 @@ impl Cluster {
     }
 
     fn cancel_all_jobs(&self) -> Result<()> {
-        let controller_alive = self.daemons.iter().any(|d| d.name == "slurmctld");
+        let controller_alive = self.daemons.iter().any(|d| d.process.name == "slurmctld");
         if !controller_alive {
             return Ok(());
         }
@@ -253,29 +237,6 @@ impl Drop for Cluster {
             eprintln!("cluster-test: {e:#}");
         }
     }
-}
-
-/// SIGTERM, then SIGKILL after [`STOP_LIMIT`]; waits for the exit either way.
-fn stop_child(child: &mut Child) -> Result<()> {
-    if child.try_wait()?.is_some() {
-        return Ok(());
-    }
-    let pid = libc::pid_t::try_from(child.id())?;
-    // SAFETY: kill on a child that has not been waited for (so its pid is not reused).
-    unsafe { libc::kill(pid, libc::SIGTERM) };
-    let start = Instant::now();
-    while start.elapsed() < STOP_LIMIT {
-        if child.try_wait()?.is_some() {
-            return Ok(());
-        }
-        std::thread::sleep(POLL);
-    }
-    child.kill()?;
-    child.wait()?;
-    bail!(
-        "pid {pid} ignored SIGTERM for {} s; killed",
-        STOP_LIMIT.as_secs()
-    )
 }
 
 /// Kills and reaps this process's children that it did not start itself: the job steps and job

@@ -1,6 +1,7 @@
-//! Ctrl-C and SIGTERM during `cargo xtask cluster-test`: the handler only records the request;
-//! every wait of the test polls [`requested`] and returns an error, so the cluster's `Drop`
-//! stops the daemons the same way as on any other failure.
+//! Ctrl-C and SIGTERM during a stage that owns background processes (`cluster-test`,
+//! `wine-test`): the handler only records the request; every wait of the stage polls
+//! [`requested`] and returns an error, so the [`crate::owned::OwnedProcess`] guards stop the
+//! processes the same way as on any other failure.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
