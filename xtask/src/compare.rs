@@ -7,11 +7,24 @@
 use anyhow::{Result, bail};
 use serde_json::Value;
 
-/// What a comparison found: the largest relative difference, where, and how many numbers.
+/// Numbers below this magnitude are round-off themselves (the RMS error of a zero fault's
+/// estimate, ~1e-9): their relative difference is reported apart, and two such numbers agree
+/// when within [`ABSOLUTE`] of each other.
+pub const SIGNIFICANT: f64 = 1e-6;
+/// The absolute part of the tolerance: far below any physical meaning of a metric (metres,
+/// radians, seconds, newtons), far above the round-off of a quantity that is zero in exact
+/// arithmetic.
+pub const ABSOLUTE: f64 = 1e-12;
+
+/// What a comparison found: the largest differences, where, and how many numbers.
 #[derive(Debug, Default, Clone)]
 pub struct Agreement {
+    /// The largest relative difference among numbers of magnitude ≥ [`SIGNIFICANT`], and where.
     pub max_relative: f64,
     pub at: String,
+    /// The largest absolute difference among smaller numbers, and where.
+    pub max_absolute_small: f64,
+    pub at_small: String,
     pub numbers: usize,
     pub identical_bits: bool,
 }
@@ -24,6 +37,7 @@ impl Agreement {
         }
     }
 
+    /// `a` and `b` agree when `|a − b| ≤ tolerance · max(|a|, |b|) + ABSOLUTE` (or both NaN).
     fn number(&mut self, a: f64, b: f64, at: &str, tolerance: f64) -> Result<()> {
         self.numbers += 1;
         if a.to_bits() == b.to_bits() {
@@ -34,17 +48,21 @@ impl Agreement {
             return Ok(());
         }
         let scale = a.abs().max(b.abs());
-        let relative = if scale == 0.0 {
-            0.0
-        } else {
-            (a - b).abs() / scale
-        };
-        if !relative.is_finite() || relative > tolerance {
-            bail!("{at}: {a:e} against {b:e} (relative difference {relative:.3e} > {tolerance:e})");
+        let difference = (a - b).abs();
+        if !difference.is_finite() || difference > tolerance * scale + ABSOLUTE {
+            bail!(
+                "{at}: {a:e} against {b:e} (difference {difference:.3e} > {tolerance:e} relative + {ABSOLUTE:e})"
+            );
         }
-        if relative > self.max_relative {
-            self.max_relative = relative;
-            self.at = at.to_string();
+        if scale >= SIGNIFICANT {
+            let relative = difference / scale;
+            if relative > self.max_relative {
+                self.max_relative = relative;
+                self.at = at.to_string();
+            }
+        } else if difference > self.max_absolute_small {
+            self.max_absolute_small = difference;
+            self.at_small = at.to_string();
         }
         Ok(())
     }
@@ -57,6 +75,28 @@ impl Agreement {
             self.max_relative = other.max_relative;
             self.at = other.at.clone();
         }
+        if other.max_absolute_small > self.max_absolute_small {
+            self.max_absolute_small = other.max_absolute_small;
+            self.at_small = other.at_small.clone();
+        }
+    }
+
+    /// One line: bit-identical, or the largest differences and where.
+    pub fn describe(&self) -> String {
+        if self.identical_bits {
+            return "bit-identical".into();
+        }
+        let mut text = format!(
+            "largest relative difference {:.2e} ({})",
+            self.max_relative, self.at
+        );
+        if self.max_absolute_small > 0.0 {
+            text += &format!(
+                "; among numbers below {SIGNIFICANT:e}, largest absolute difference {:.2e} ({})",
+                self.max_absolute_small, self.at_small
+            );
+        }
+        text
     }
 }
 
@@ -149,6 +189,19 @@ mod tests {
         assert_eq!(agreement.at, "$.rms.z");
         assert!(agreement.max_relative > 1e-14 && agreement.max_relative < 1e-12);
         assert!(json(a, a, 0.0).unwrap().identical_bits);
+        // Round-off-sized numbers agree within the absolute part, and are reported apart.
+        let tiny = json(
+            r#"{"fs": 5.954924265993631e-9}"#,
+            r#"{"fs": 5.954924278763084e-9}"#,
+            1e-9,
+        )
+        .unwrap();
+        assert_eq!(tiny.max_relative, 0.0);
+        assert!(tiny.max_absolute_small > 1e-17 && tiny.max_absolute_small < 1e-16);
+        // …but a real difference of a small number is one.
+        assert!(json(r#"{"fs": 5e-9}"#, r#"{"fs": 6e-9}"#, 1e-9).is_err());
+        assert!(json(r#"{"fs": 0.0}"#, r#"{"fs": 2e-12}"#, 1e-9).is_err());
+        assert!(json(r#"{"fs": 0.0}"#, r#"{"fs": 5e-13}"#, 1e-9).is_ok());
     }
 
     #[test]

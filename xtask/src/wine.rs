@@ -49,12 +49,13 @@ pub const SYSTEM_DLLS: &[&str] = &[
     "crypt32.dll",
 ];
 
-/// Relative tolerance between a metric of the Windows run and of the Linux run. Both run the
-/// same Rust code on the same inputs in the same order; they differ only where mingw's C
-/// runtime and glibc round a transcendental function's last bit differently (measured: about
-/// 1e-12 relative after 25 s of closed loop). 1e-9 is three orders above that and six below the
-/// precision any metric is reported or judged with (the report prints 3–4 significant digits),
-/// so it can only fail on a real difference of behaviour.
+/// Relative tolerance between a metric of the Windows run and of the Linux run (plus
+/// [`compare::ABSOLUTE`] for numbers that are round-off themselves). Both run the same Rust code
+/// on the same inputs in the same order; they differ only where mingw's C runtime and glibc
+/// round a transcendental function's last bit differently (measured: docs/fmi.md, "Platforms").
+/// 1e-9 is far above that and six orders below the precision any metric is reported or judged
+/// with (the report prints 3–4 significant digits), so it can only fail on a real difference
+/// of behaviour.
 pub const TOLERANCE: f64 = 1e-9;
 
 /// The fuzz smoke run under Wine: seed, programs and the time cap.
@@ -152,11 +153,14 @@ pub fn imported_dlls(binary: &Path) -> Result<Vec<String>> {
         bail!("{objdump} -p {} failed", binary.display());
     }
     let text = String::from_utf8_lossy(&out.stdout);
-    let dlls: Vec<String> = text
+    let mut dlls: Vec<String> = text
         .lines()
         .filter_map(|l| l.trim().strip_prefix("DLL Name:"))
         .map(|n| n.trim().to_ascii_lowercase())
         .collect();
+    // An executable imports from one DLL in several blocks (its own and the runtime's).
+    dlls.sort();
+    dlls.dedup();
     if dlls.is_empty() {
         bail!("no imports parsed from {objdump} -p {}", binary.display());
     }
@@ -328,7 +332,7 @@ pub fn run(root: &Path) -> Result<()> {
         println!(
             "wine run actuator_sensor/{controller}: {} metrics, {}",
             agreement.numbers,
-            describe(&agreement)
+            agreement.describe()
         );
         overall.merge(&agreement);
     }
@@ -345,27 +349,16 @@ pub fn run(root: &Path) -> Result<()> {
         println!(
             "wine paper {file}: {} numbers, {}",
             agreement.numbers,
-            describe(&agreement)
+            agreement.describe()
         );
         overall.merge(&agreement);
     }
     println!(
         "wine figures: octoftc.exe through the win64 DLLs against octoftc through linux64: {} numbers, {} (tolerance {TOLERANCE:e}); paper {:.1} s; stage {:.0} s",
         overall.numbers,
-        describe(&overall),
+        overall.describe(),
         paper_started.elapsed().as_secs_f64(),
         started.elapsed().as_secs_f64()
     );
     Ok(())
-}
-
-fn describe(a: &Agreement) -> String {
-    if a.identical_bits {
-        "bit-identical".into()
-    } else {
-        format!(
-            "largest relative difference {:.2e} ({})",
-            a.max_relative, a.at
-        )
-    }
 }
