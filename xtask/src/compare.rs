@@ -101,15 +101,26 @@ impl Agreement {
 }
 
 /// Two JSON documents: equal structure, strings, booleans and nulls; numbers within
-/// `tolerance` (relative).
-pub fn json(a: &str, b: &str, tolerance: f64) -> Result<Agreement> {
+/// `tolerance` (relative). The values at `locations` (JSON paths such as `$.run.plant_fmu`:
+/// file names, which each platform spells its own way) must exist in both and are not compared.
+pub fn json(a: &str, b: &str, tolerance: f64, locations: &[&str]) -> Result<Agreement> {
     let (a, b): (Value, Value) = (serde_json::from_str(a)?, serde_json::from_str(b)?);
     let mut agreement = Agreement::new();
-    walk(&a, &b, "$", tolerance, &mut agreement)?;
+    walk(&a, &b, "$", tolerance, locations, &mut agreement)?;
     Ok(agreement)
 }
 
-fn walk(a: &Value, b: &Value, at: &str, tolerance: f64, out: &mut Agreement) -> Result<()> {
+fn walk(
+    a: &Value,
+    b: &Value,
+    at: &str,
+    tolerance: f64,
+    locations: &[&str],
+    out: &mut Agreement,
+) -> Result<()> {
+    if locations.contains(&at) {
+        return Ok(());
+    }
     match (a, b) {
         (Value::Number(x), Value::Number(y)) => {
             let (x, y) = (x.as_f64(), y.as_f64());
@@ -124,7 +135,7 @@ fn walk(a: &Value, b: &Value, at: &str, tolerance: f64, out: &mut Agreement) -> 
                 bail!("{at}: keys {:?} against {:?}", keys(x), keys(y));
             }
             for (k, v) in x {
-                walk(v, &y[k], &format!("{at}.{k}"), tolerance, out)?;
+                walk(v, &y[k], &format!("{at}.{k}"), tolerance, locations, out)?;
             }
             Ok(())
         }
@@ -133,7 +144,7 @@ fn walk(a: &Value, b: &Value, at: &str, tolerance: f64, out: &mut Agreement) -> 
                 bail!("{at}: {} elements against {}", x.len(), y.len());
             }
             for (i, (v, w)) in x.iter().zip(y).enumerate() {
-                walk(v, w, &format!("{at}[{i}]"), tolerance, out)?;
+                walk(v, w, &format!("{at}[{i}]"), tolerance, locations, out)?;
             }
             Ok(())
         }
@@ -183,36 +194,41 @@ mod tests {
     fn numbers_within_the_tolerance_agree_and_report_the_largest_gap() {
         let a = r#"{"rms": {"z": 0.028, "phi": 0.00375}, "stable": true, "t10": null}"#;
         let b = r#"{"rms": {"z": 0.028000000000001, "phi": 0.00375}, "stable": true, "t10": null}"#;
-        let agreement = json(a, b, 1e-9).unwrap();
+        let agreement = json(a, b, 1e-9, &[]).unwrap();
         assert!(!agreement.identical_bits);
         assert_eq!(agreement.numbers, 2);
         assert_eq!(agreement.at, "$.rms.z");
         assert!(agreement.max_relative > 1e-14 && agreement.max_relative < 1e-12);
-        assert!(json(a, a, 0.0).unwrap().identical_bits);
+        assert!(json(a, a, 0.0, &[]).unwrap().identical_bits);
         // Round-off-sized numbers agree within the absolute part, and are reported apart.
         let tiny = json(
             r#"{"fs": 5.954924265993631e-9}"#,
             r#"{"fs": 5.954924278763084e-9}"#,
             1e-9,
+            &[],
         )
         .unwrap();
         assert_eq!(tiny.max_relative, 0.0);
         assert!(tiny.max_absolute_small > 1e-17 && tiny.max_absolute_small < 1e-16);
         // …but a real difference of a small number is one.
-        assert!(json(r#"{"fs": 5e-9}"#, r#"{"fs": 6e-9}"#, 1e-9).is_err());
-        assert!(json(r#"{"fs": 0.0}"#, r#"{"fs": 2e-12}"#, 1e-9).is_err());
-        assert!(json(r#"{"fs": 0.0}"#, r#"{"fs": 5e-13}"#, 1e-9).is_ok());
+        assert!(json(r#"{"fs": 5e-9}"#, r#"{"fs": 6e-9}"#, 1e-9, &[]).is_err());
+        assert!(json(r#"{"fs": 0.0}"#, r#"{"fs": 2e-12}"#, 1e-9, &[]).is_err());
+        assert!(json(r#"{"fs": 0.0}"#, r#"{"fs": 5e-13}"#, 1e-9, &[]).is_ok());
     }
 
     #[test]
     fn differences_beyond_the_tolerance_or_in_kind_are_named() {
         let base = r#"{"rms": {"z": 0.028}, "stable": true}"#;
-        let e = json(base, r#"{"rms": {"z": 0.029}, "stable": true}"#, 1e-9).unwrap_err();
+        let e = json(base, r#"{"rms": {"z": 0.029}, "stable": true}"#, 1e-9, &[]).unwrap_err();
         assert!(e.to_string().contains("$.rms.z"), "{e}");
-        let e = json(base, r#"{"rms": {"z": 0.028}, "stable": false}"#, 1e-9).unwrap_err();
+        let e = json(base, r#"{"rms": {"z": 0.028}, "stable": false}"#, 1e-9, &[]).unwrap_err();
         assert!(e.to_string().contains("$.stable"), "{e}");
-        let e = json(base, r#"{"rms": {"x": 0.028}, "stable": true}"#, 1e-9).unwrap_err();
+        let e = json(base, r#"{"rms": {"x": 0.028}, "stable": true}"#, 1e-9, &[]).unwrap_err();
         assert!(e.to_string().contains("keys"), "{e}");
+        let located = r#"{"rms": {"z": 0.028}, "stable": true, "run": {"fmu": "/a/x.fmu"}}"#;
+        let windows = r#"{"rms": {"z": 0.028}, "stable": true, "run": {"fmu": "Z:\\a\\x.fmu"}}"#;
+        assert!(json(located, windows, 1e-9, &[]).is_err());
+        assert!(json(located, windows, 1e-9, &["$.run.fmu"]).is_ok());
     }
 
     #[test]

@@ -58,6 +58,9 @@ pub const SYSTEM_DLLS: &[&str] = &[
 /// of behaviour.
 pub const TOLERANCE: f64 = 1e-9;
 
+/// What `metrics.json` records of where the files were: each platform spells paths its own way.
+const FILE_LOCATIONS: [&str; 3] = ["$.run.plant_fmu", "$.run.controller_fmu", "$.run.gains"];
+
 /// The fuzz smoke run under Wine: seed, programs and the time cap.
 const FUZZ_SEED: &str = "20261218";
 const FUZZ_PROGRAMS: &str = "10000";
@@ -325,6 +328,7 @@ pub fn run(root: &Path) -> Result<()> {
             &read(l.join("metrics.json"))?,
             &read(w.join("metrics.json"))?,
             TOLERANCE,
+            &FILE_LOCATIONS,
         )
         .with_context(|| {
             format!("metrics.json of actuator_sensor / {controller}: Windows against Linux")
@@ -343,7 +347,7 @@ pub fn run(root: &Path) -> Result<()> {
         let agreement = if file.ends_with(".csv") {
             compare::csv(&a, &b, TOLERANCE)
         } else {
-            compare::json(&a, &b, TOLERANCE)
+            compare::json(&a, &b, TOLERANCE, &FILE_LOCATIONS)
         }
         .with_context(|| format!("paper {file}: Windows against Linux"))?;
         println!(
