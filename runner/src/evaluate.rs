@@ -1,5 +1,6 @@
-//! One run through the FMUs, scored: the trace, the SPEC §8 metrics (`sim::metrics`, the same
-//! code that scores the native loop) and the scenario's control-authority index.
+//! One run through the FMUs, scored: the SPEC §8 metrics (`sim::metrics`, the same code that
+//! scores the native loop) and the scenario's control-authority index — streamed as the run
+//! goes ([`evaluate_streaming`], what the commands use), or from the kept trace ([`evaluate`]).
 
 use std::path::PathBuf;
 
@@ -9,7 +10,8 @@ use ftc::gains::Envelope;
 use octorotor::PlantParams;
 use octorotor::authority::available_control_authority;
 use octorotor::geometry::PerRotor;
-use sim::{Metrics, Trace};
+use sim::metrics::Accumulator;
+use sim::{Metrics, Sample, Termination, Trace};
 
 use crate::master::ClosedLoopFmus;
 use crate::spec::{RunSpec, Value};
@@ -85,14 +87,15 @@ pub fn authority(spec: &RunSpec) -> f64 {
     available_control_authority(&metric_params(spec), &lambda)
 }
 
-/// A scored run.
+/// A scored run with its whole trace (the buffered path: tests, small runs).
 pub struct Evaluated {
     pub trace: Trace,
     pub metrics: Metrics,
     pub authority: f64,
 }
 
-/// Runs `spec` through the FMUs and scores it.
+/// Runs `spec` through the FMUs, keeping every sample, and scores it with the kept reference
+/// computation (`sim::compute_metrics` over the trace).
 pub fn evaluate(fmus: &ClosedLoopFmus, spec: &RunSpec, gains: &GainsInfo) -> Result<Evaluated> {
     let trace = fmus
         .run(spec)
@@ -113,4 +116,48 @@ pub fn score(trace: &Trace, spec: &RunSpec, gains: &GainsInfo) -> Metrics {
         &gains.envelope,
         spec.fault_time,
     )
+}
+
+/// A scored run whose samples were not kept.
+#[derive(Debug, Clone)]
+pub struct Scored {
+    pub metrics: Metrics,
+    pub termination: Termination,
+    /// Samples the run took.
+    pub samples: usize,
+    pub authority: f64,
+}
+
+impl Scored {
+    /// When the run ended: its duration, or the time it went non-finite.
+    pub fn end_time(&self, spec: &RunSpec) -> f64 {
+        match &self.termination {
+            Termination::Completed => spec.steps() as f64 * spec.step,
+            Termination::NonFinite { t, .. } => *t,
+        }
+    }
+}
+
+/// Runs `spec` through the FMUs, scoring every sample as it is taken (`sim::metrics::Accumulator`,
+/// bit-identical to [`score`] of the whole trace) and handing it to `observe` (the trace writer,
+/// the figures' decimation, or nothing); no sample is kept here.
+pub fn evaluate_streaming(
+    fmus: &ClosedLoopFmus,
+    spec: &RunSpec,
+    gains: &GainsInfo,
+    observe: &mut dyn FnMut(&Sample) -> Result<()>,
+) -> Result<Scored> {
+    let mut metrics = Accumulator::new(spec.step, &metric_params(spec));
+    let termination = fmus
+        .run_streaming(spec, &mut |s: &Sample| {
+            metrics.push(s);
+            observe(s)
+        })
+        .with_context(|| format!("{} × {}", spec.scenario, spec.controller))?;
+    Ok(Scored {
+        metrics: metrics.finish(&termination, &gains.envelope, spec.fault_time),
+        termination,
+        samples: metrics.samples(),
+        authority: authority(spec),
+    })
 }

@@ -1,5 +1,6 @@
-//! The paper's Figures 3–9, per scenario, from the runs' traces: every controller overlaid,
-//! the fault onset marked.
+//! The paper's Figures 3–9, per scenario, from the runs' decimated samples ([`Decimated`]: what
+//! a figure can show, kept while the run goes on): every controller overlaid, the fault onset
+//! marked.
 //!
 //! | file | content | paper |
 //! |---|---|---|
@@ -12,32 +13,85 @@
 use std::path::Path;
 
 use anyhow::Result;
-use sim::{Sample, Scenario, Trace};
+use sim::{Sample, Scenario};
 
 use crate::plots::{self, Figure, PALETTE, Panel, Series, Style};
 use crate::spec::ControllerChoice;
 
 const BLACK: plotters::style::RGBColor = plotters::style::RGBColor(0, 0, 0);
-/// Plot every STRIDE-th sample (2 500 points over 25 s at 1 ms).
+/// Plot every STRIDE-th sample (2 500 points over 25 s at 1 ms)…
 const STRIDE: usize = 10;
+/// … and in longer runs no more than this many points per signal (what a figure ~1 600 pixels
+/// wide can show), so what a figure keeps does not grow with the duration.
+const MAX_POINTS: usize = 2_500;
 
 /// A plotted channel: title, unit, the value of a sample.
 type Channel = (&'static str, &'static str, fn(&Sample) -> f64);
 /// A black reference line for panel i, if any.
 type Reference<'r> = &'r dyn Fn(usize) -> Option<(String, Vec<(f64, f64)>)>;
 
+/// What the figures keep of a run while it goes on: every `stride`-th sample and the last one.
+/// Points taken from it are exactly what `plots::decimate` gives over the whole trace.
+#[derive(Debug, Clone)]
+pub struct Decimated {
+    stride: usize,
+    index: usize,
+    kept: Vec<Sample>,
+    last: Option<Sample>,
+}
+
+impl Decimated {
+    /// For a run of `steps` samples: every 10th, or fewer for runs over 25 000 steps.
+    pub fn new(steps: usize) -> Self {
+        let stride = STRIDE.max(steps.div_ceil(MAX_POINTS));
+        Decimated {
+            stride,
+            index: 0,
+            kept: Vec::with_capacity(steps.div_ceil(stride).min(MAX_POINTS + 1)),
+            last: None,
+        }
+    }
+
+    /// Every sample of a kept trace (the tests' path).
+    pub fn of(samples: &[Sample]) -> Self {
+        let mut d = Decimated::new(samples.len());
+        samples.iter().for_each(|s| d.push(s));
+        d
+    }
+
+    pub fn push(&mut self, s: &Sample) {
+        if self.index.is_multiple_of(self.stride) {
+            self.kept.push(*s);
+        }
+        self.index += 1;
+        self.last = Some(*s);
+    }
+
+    /// The plotted points: the kept samples', then the last sample's if it differs (as
+    /// `plots::decimate`).
+    fn points(&self, f: impl Fn(&Sample) -> (f64, f64)) -> Vec<(f64, f64)> {
+        let mut out: Vec<(f64, f64)> = self.kept.iter().map(&f).collect();
+        if let (Some(last), Some(kept)) = (self.last.as_ref().map(&f), out.last())
+            && last != *kept
+        {
+            out.push(last);
+        }
+        out
+    }
+}
+
 /// One controller's run for the figures.
 pub struct Run<'a> {
     pub controller: ControllerChoice,
-    pub trace: &'a Trace,
+    pub samples: &'a Decimated,
 }
 
 fn color(i: usize) -> plotters::style::RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
-fn signal(trace: &Trace, f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
-    plots::decimate(trace.samples.iter().map(|s| (s.t, f(s))), STRIDE)
+fn signal(samples: &Decimated, f: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    samples.points(|s| (s.t, f(s)))
 }
 
 fn onset(scenario: Scenario, fault_time: Option<f64>) -> Vec<(f64, String)> {
@@ -85,7 +139,7 @@ fn channel_panels(
                     label: r.controller.name().to_string(),
                     color: color(i),
                     style: Style::Line,
-                    points: signal(r.trace, f),
+                    points: signal(r.samples, f),
                 })
                 .collect();
             if let Some((label, points)) = reference.and_then(|r| r(c)) {
@@ -144,7 +198,7 @@ pub fn scenario_figures(
         ("yaw ψ", "rad", |s| s.plant.x_true[5]),
     ];
     let reference = |c: usize| -> Option<(String, Vec<(f64, f64)>)> {
-        let tr = first.trace;
+        let tr = first.samples;
         let (label, f): (String, fn(&Sample) -> f64) = match c {
             0 => ("reference".into(), |s| s.reference[2]),
             1 => (format!("φ command ({})", first.controller), |s| {
@@ -178,27 +232,14 @@ pub fn scenario_figures(
             label: r.controller.name().into(),
             color: color(i),
             style: Style::Line,
-            points: plots::decimate(
-                r.trace
-                    .samples
-                    .iter()
-                    .map(|s| (s.plant.x_true[0], s.plant.x_true[1])),
-                STRIDE,
-            ),
+            points: r.samples.points(|s| (s.plant.x_true[0], s.plant.x_true[1])),
         });
     }
     xy.series.push(Series {
         label: "reference".into(),
         color: BLACK,
         style: Style::Dashed,
-        points: plots::decimate(
-            first
-                .trace
-                .samples
-                .iter()
-                .map(|s| (s.reference[0], s.reference[1])),
-            STRIDE,
-        ),
+        points: first.samples.points(|s| (s.reference[0], s.reference[1])),
     });
     let positions: [Channel; 2] = [
         ("x(t)", "m", |s| s.plant.x_true[0]),
@@ -210,7 +251,7 @@ pub fn scenario_figures(
         } else {
             |s| s.reference[1]
         };
-        Some(("reference".into(), signal(first.trace, f)))
+        Some(("reference".into(), signal(first.samples, f)))
     };
     let mut panels = vec![xy];
     let mut timed = channel_panels(runs, &positions, Some(&position_reference), &markers);
@@ -243,7 +284,7 @@ pub fn scenario_figures(
         })
         .map(|r| Run {
             controller: r.controller,
-            trace: r.trace,
+            samples: r.samples,
         })
         .collect();
     if !proposed.is_empty() {
@@ -279,7 +320,7 @@ pub fn scenario_figures(
         })
         .map(|r| Run {
             controller: r.controller,
-            trace: r.trace,
+            samples: r.samples,
         })
         .collect();
     if scenario != Scenario::FaultFree && !estimating.is_empty() {
@@ -297,23 +338,9 @@ pub fn scenario_figures(
             // Panels alternate actuator (even) and sensor (odd) channels.
             let channel = c / 2;
             let points = if c.is_multiple_of(2) {
-                plots::decimate(
-                    first
-                        .trace
-                        .samples
-                        .iter()
-                        .map(|s| (s.t, s.plant.fa_true[channel])),
-                    STRIDE,
-                )
+                signal(first.samples, |s| s.plant.fa_true[channel])
             } else {
-                plots::decimate(
-                    first
-                        .trace
-                        .samples
-                        .iter()
-                        .map(|s| (s.t, s.plant.fs_true[2 + channel])),
-                    STRIDE,
-                )
+                signal(first.samples, |s| s.plant.fs_true[2 + channel])
             };
             // f_a = −w ⊙ u_p depends on each run's u_p; the first run's is shown.
             Some((format!("true ({}'s run)", first.controller), points))
@@ -334,12 +361,15 @@ pub fn scenario_figures(
 }
 
 /// `summary.png` / `summary.svg` of a sweep: the success rate per bin of the first parameter,
-/// and every run's RMS z and φ errors after 5.5 s against it (successes and failures apart).
+/// and the runs' RMS z and φ errors after 5.5 s against it (successes and failures apart) —
+/// every run, or for sweeps over [`crate::sweep::PLOTTED_RUNS`] runs every `every`-th (said in
+/// the title); the success rates are over all runs.
 pub fn sweep_summary(
     dir: &Path,
     title: &str,
     summary: &crate::sweep::Summary,
     rows: &[crate::sweep::RunRow],
+    every: usize,
     success: &crate::sweep::Success,
 ) -> Result<()> {
     let centre = |b: &crate::sweep::Bin| 0.5 * (b.lo + b.hi);
@@ -407,9 +437,14 @@ pub fn sweep_summary(
     };
     let fig = Figure {
         title: format!(
-            "{title}: {} runs, {:.1} % successful",
+            "{title}: {} runs, {:.1} % successful{}",
             summary.runs,
-            100.0 * summary.success_rate
+            100.0 * summary.success_rate,
+            if every > 1 {
+                format!(" (every {every}th run plotted)")
+            } else {
+                String::new()
+            }
         ),
         cols: 1,
         panels: vec![
@@ -420,4 +455,46 @@ pub fn sweep_summary(
         size: (1400, 1400),
     };
     plots::save(&fig, dir, "summary")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points from the samples kept while streaming are exactly `plots::decimate` over the
+    /// whole trace (the figures were drawn from that): any length, NaN at the end included.
+    #[test]
+    fn streamed_decimation_equals_decimating_the_whole_trace() {
+        let trace = sim::simulate(&sim::SimConfig {
+            duration: 0.1,
+            ..sim::SimConfig::new(
+                Scenario::Actuator,
+                ftc::ControllerKind::Ftc2,
+                ftc::Gains::bundled(),
+            )
+        })
+        .unwrap();
+        let f = |s: &Sample| (s.t, s.controller.u[0]);
+        for n in [1, 2, 9, 10, 11, 20, 21, 100] {
+            let mut samples = trace.samples[..n].to_vec();
+            for nan_at_end in [false, true] {
+                if nan_at_end {
+                    samples[n - 1].controller.u[0] = f64::NAN;
+                }
+                let whole = plots::decimate(samples.iter().map(f), STRIDE);
+                let streamed = Decimated::of(&samples).points(f);
+                let bits = |p: &[(f64, f64)]| -> Vec<(u64, u64)> {
+                    p.iter().map(|(a, b)| (a.to_bits(), b.to_bits())).collect()
+                };
+                assert_eq!(bits(&streamed), bits(&whole), "n = {n}, NaN {nan_at_end}");
+            }
+        }
+    }
+
+    #[test]
+    fn long_runs_keep_at_most_what_a_figure_shows() {
+        assert_eq!(Decimated::new(25_000).stride, STRIDE);
+        let hour = Decimated::new(3_600_000);
+        assert!(3_600_000_usize.div_ceil(hour.stride) <= MAX_POINTS);
+    }
 }

@@ -8,22 +8,26 @@
 //! - [`spec`]: what a run is (scenario, controller, faults, overrides, grid) and its FMU
 //!   parameter values;
 //! - [`master`]: the FMUs, the connections and the stepping loop → a `sim::Trace`;
-//! - [`evaluate`]: a run scored with `sim::metrics` (the native loop's metrics code);
+//! - [`evaluate`]: a run scored with `sim::metrics` (the native loop's metrics code), streamed;
+//! - [`interrupt`]: Ctrl-C and SIGTERM as an orderly stop (no partial output);
 //! - [`output`]: the all-or-nothing output directory, `trace.csv`, `metrics.json`;
 //! - [`plots`]: figures as data, rendered with plotters (PNG and SVG); [`figures`]: the paper's
 //!   Figures 3–9 and the sweep summary;
 //! - [`report`]: `report.md` and the paper's claims checked against the runs; [`paper`]: the
 //!   `paper` command;
+//! - [`quantiles`]: exact order statistics of a stream in bounded memory (the sweep summary);
 //! - [`params`]: sweep parameter names, checked against the FMUs' model descriptions;
 //!   [`sweep`]: grid and Monte-Carlo sweeps, shards and `merge`.
 
 pub mod evaluate;
 pub mod figures;
+pub mod interrupt;
 pub mod master;
 pub mod output;
 pub mod paper;
 pub mod params;
 pub mod plots;
+pub mod quantiles;
 pub mod report;
 pub mod spec;
 pub mod sweep;

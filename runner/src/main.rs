@@ -5,10 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, anyhow};
 use clap::{Args, Parser, Subcommand};
-use octoftc::evaluate::{GainsInfo, evaluate};
+use octoftc::evaluate::{GainsInfo, evaluate_streaming};
 use octoftc::output::{self, MetricsJson, OutputDir, RunInfo};
 use octoftc::sweep::{self, Mode, Success, Sweep};
-use octoftc::{ClosedLoopFmus, ControllerChoice, RunSpec, figures, paper, params};
+use octoftc::{ClosedLoopFmus, ControllerChoice, RunSpec, paper, params};
 use sim::Scenario;
 
 #[derive(Parser)]
@@ -151,6 +151,8 @@ struct RunArgs {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Ctrl-C / SIGTERM stop the run in order, so its temporary output is removed.
+    octoftc::interrupt::install();
     let result = match cli.command {
         Command::Run(args) => run(args),
         Command::Paper(args) => paper(args),
@@ -161,7 +163,9 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("octoftc: error: {e:#}");
-            ExitCode::FAILURE
+            octoftc::interrupt::received().map_or(ExitCode::FAILURE, |s| {
+                octoftc::interrupt::exit_code(s).into()
+            })
         }
     }
 }
@@ -231,19 +235,27 @@ fn run(args: RunArgs) -> Result<()> {
     let fmus = args.fmus.open()?;
     let gains = GainsInfo::resolve(&fmus, spec.gains_file.as_ref())?;
     let out = OutputDir::create(&args.out, args.force)?;
-    let evaluated = evaluate(&fmus, &spec, &gains)?;
-    if args.trace_every > 0 {
-        output::write_trace_csv(
+    output::check_trace_fits(out.path(), spec.steps(), args.trace_every)?;
+    // Streamed: the metrics accumulate and trace.csv is written as the run goes.
+    let mut trace = match args.trace_every {
+        0 => None,
+        every => Some(output::TraceWriter::create(
             &out.path().join("trace.csv"),
-            &evaluated.trace,
-            args.trace_every,
-        )?;
+            every,
+        )?),
+    };
+    let scored = evaluate_streaming(&fmus, &spec, &gains, &mut |s| match &mut trace {
+        Some(w) => w.push(s),
+        None => Ok(()),
+    })?;
+    if let Some(w) = trace {
+        w.finish()?;
     }
     let json = MetricsJson {
         scenario: scenario.name(),
         controller: controller.name(),
-        metrics: &evaluated.metrics,
-        control_authority: evaluated.authority,
+        metrics: &scored.metrics,
+        control_authority: scored.authority,
         run: RunInfo {
             plant_fmu: fmus.plant().path().display().to_string(),
             controller_fmu: fmus.controller().path().display().to_string(),
@@ -251,15 +263,15 @@ fn run(args: RunArgs) -> Result<()> {
             step: spec.step,
             duration: spec.duration,
             steps: spec.steps(),
-            samples: evaluated.trace.samples.len(),
-            termination: output::termination_text(&evaluated.trace.termination),
+            samples: scored.samples,
+            termination: output::termination_text(&scored.termination),
             master: output::MASTER,
         },
     };
     let text = serde_json::to_string_pretty(&json)? + "\n";
     output::write_file(out.path(), "metrics.json", text.as_bytes())?;
     let dir = out.commit()?;
-    let m = &evaluated.metrics;
+    let m = &scored.metrics;
     println!(
         "{scenario} × {controller}: {}, RMS after 5.5 s z {:.4} m, φ {:.4} rad; wrote {}",
         if m.stable { "stable" } else { "NOT stable" },
@@ -303,25 +315,6 @@ fn paper(args: PaperArgs) -> Result<()> {
     let fmus = args.fmus.open()?;
     paper::run(&fmus, &options)?;
     Ok(())
-}
-
-/// Writes a complete sweep's summary (JSON and figure) next to its runs.
-fn write_summary(dir: &Path, record: &sweep::Record, csv: &str) -> Result<sweep::Summary> {
-    let rows = sweep::parse_rows(record, csv)?;
-    let summary = sweep::summarize(record, &rows);
-    output::write_file(
-        dir,
-        "summary.json",
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
-    figures::sweep_summary(
-        dir,
-        &format!("{} × {}", record.scenario, record.controller),
-        &summary,
-        &rows,
-        &record.success,
-    )?;
-    Ok(summary)
 }
 
 fn print_summary(summary: &sweep::Summary, dir: &Path) {
@@ -387,29 +380,23 @@ fn sweep(args: SweepArgs) -> Result<()> {
     let gains = GainsInfo::resolve(&fmus, sweep.gains_file.as_ref())?;
     let out = OutputDir::create(&args.out, args.force)?;
     let start = std::time::Instant::now();
-    let csv = sweep::execute(&fmus, &sweep, &gains, args.shard, !args.quiet)?;
+    let written = sweep::execute(out.path(), &fmus, &sweep, &gains, args.shard, !args.quiet)?;
     let elapsed = start.elapsed().as_secs_f64();
-    let record = sweep.record(&gains, &fmus, args.shard);
-    output::write_file(out.path(), "runs.csv", csv.as_bytes())?;
-    output::write_file(
-        out.path(),
-        "sweep.json",
-        (serde_json::to_string_pretty(&record)? + "\n").as_bytes(),
-    )?;
-    let rows = csv.lines().count() - 1;
-    match args.shard {
-        None => {
-            let summary = write_summary(out.path(), &record, &csv)?;
-            let dir = out.commit()?;
-            print_summary(&summary, &dir);
-        }
-        Some(shard) => {
+    let rows = written.rows;
+    match (args.shard, &written.summary) {
+        (Some(shard), _) => {
             let dir = out.commit()?;
             println!(
                 "shard {shard}: {rows} of {} runs; wrote {} (join the shards with `octoftc merge`)",
-                record.runs,
+                written.record.runs,
                 dir.display()
             );
+        }
+        (None, summary) => {
+            let dir = out.commit()?;
+            if let Some(summary) = summary {
+                print_summary(summary, &dir);
+            }
         }
     }
     println!(
@@ -421,16 +408,13 @@ fn sweep(args: SweepArgs) -> Result<()> {
 
 fn merge(args: MergeArgs) -> Result<()> {
     octoftc::plots::ensure_font()?;
-    let (record, csv) = sweep::merge(&args.shards)?;
+    // The shards' records are checked before anything is created; their rows are streamed.
+    let plan = sweep::MergePlan::open(&args.shards)?;
     let out = OutputDir::create(&args.out, args.force)?;
-    output::write_file(out.path(), "runs.csv", csv.as_bytes())?;
-    output::write_file(
-        out.path(),
-        "sweep.json",
-        (serde_json::to_string_pretty(&record)? + "\n").as_bytes(),
-    )?;
-    let summary = write_summary(out.path(), &record, &csv)?;
+    let written = plan.write(out.path())?;
     let dir = out.commit()?;
-    print_summary(&summary, &dir);
+    if let Some(summary) = &written.summary {
+        print_summary(summary, &dir);
+    }
     Ok(())
 }

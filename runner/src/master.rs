@@ -7,7 +7,9 @@
 //! controller (u from y(t_k)); read its outputs; set the plant's inputs from them; record the
 //! sample (plant outputs before its step, controller outputs after its step: what
 //! `sim::simulate` records); `doStep` the plant. Every value-reference and value array is
-//! allocated before the first step; the loop itself does not allocate.
+//! allocated before the first step; the loop itself does not allocate. A run either hands each
+//! sample to a sink as it is taken ([`ClosedLoopFmus::run_streaming`]: memory independent of the
+//! duration) or keeps them all ([`ClosedLoopFmus::run`], for the tests against the native loop).
 
 use std::path::{Path, PathBuf};
 
@@ -190,6 +192,7 @@ impl ClosedLoopFmus {
     /// Instantiates and initializes both FMUs for one run.
     pub fn session(&self, spec: &RunSpec) -> Result<Session<'_>> {
         spec.validate()?;
+        check_grid(spec)?;
         let options = InstanceOptions {
             // Our FMUs send errors whatever this says; on, they would also trace every call.
             logging_on: false,
@@ -226,15 +229,10 @@ impl ClosedLoopFmus {
     }
 
     /// One complete run as a `sim::Trace` (what `sim::simulate` returns for the native loop).
+    /// It holds every sample: for long runs use [`run_streaming`](Self::run_streaming).
     pub fn run(&self, spec: &RunSpec) -> Result<Trace> {
-        self.run_reusing(spec, Vec::new())
-    }
-
-    /// [`run`](Self::run) recording into `samples` (cleared first): a sweep hands each run the
-    /// previous run's buffer, so 25 000 samples are not allocated and faulted in per run.
-    pub fn run_reusing(&self, spec: &RunSpec, mut samples: Vec<Sample>) -> Result<Trace> {
         let mut session = self.session(spec)?;
-        samples.clear();
+        let mut samples = Vec::new();
         let termination = session.run_into(&mut samples)?;
         Ok(Trace {
             step: spec.step,
@@ -242,6 +240,34 @@ impl ClosedLoopFmus {
             termination,
         })
     }
+
+    /// One complete run, each sample handed to `sink` as it is taken and then dropped: memory
+    /// does not depend on the run's duration. Stops with an error when `sink` fails or a stop
+    /// was asked for (Ctrl-C, [`crate::interrupt`]).
+    pub fn run_streaming(
+        &self,
+        spec: &RunSpec,
+        sink: &mut dyn FnMut(&Sample) -> Result<()>,
+    ) -> Result<Termination> {
+        let mut session = self.session(spec)?;
+        session.run_with(sink)
+    }
+}
+
+/// Steps past 2^53 would make t_k = k·h inexact (and a run that long cannot end in any
+/// lifetime): refused with the reason, before anything is instantiated.
+fn check_grid(spec: &RunSpec) -> Result<()> {
+    const EXACT: f64 = (1u64 << 53) as f64;
+    let steps = (spec.duration / spec.step).round();
+    if steps > EXACT {
+        bail!(
+            "--duration {} s is {steps:e} steps of {} s, more than 2^53 (t_k = k·h would no longer be exact; at a million steps per second it would take {:.0} years)",
+            spec.duration,
+            spec.step,
+            steps / 1e6 / 3.15576e7
+        );
+    }
+    Ok(())
 }
 
 /// Sets parameters by name, each with the setter of its type.
@@ -301,13 +327,26 @@ impl Session<'_> {
         self.k
     }
 
-    /// Communication step k in the SPEC §9 order, pushing the sample at t_k onto `samples`.
-    /// `Ok(Some(termination))` when the run ends early: a `doStep` failed (a non-finite state
-    /// is `fmi2Fatal`), as `sim::simulate` stops on a non-finite state — the controller's
-    /// failure at t_k before the sample, the plant's at t_k + h after it. No allocation while
-    /// `samples` has room (an FMU's messages are collected only on failure).
+    /// Communication step k in the SPEC §9 order, pushing the sample at t_k onto `samples`
+    /// (see [`step_with`](Self::step_with)). No allocation while `samples` has room.
     #[inline]
     pub fn step(&mut self, samples: &mut Vec<Sample>) -> Result<Option<Termination>> {
+        self.step_with(&mut |s: &Sample| {
+            samples.push(*s);
+            Ok(())
+        })
+    }
+
+    /// Communication step k in the SPEC §9 order, handing the sample at t_k to `sink`.
+    /// `Ok(Some(termination))` when the run ends early: a `doStep` failed (a non-finite state
+    /// is `fmi2Fatal`), as `sim::simulate` stops on a non-finite state — the controller's
+    /// failure at t_k before the sample, the plant's at t_k + h after it. No allocation (an
+    /// FMU's messages are collected only on failure).
+    #[inline]
+    pub fn step_with(
+        &mut self,
+        sink: &mut dyn FnMut(&Sample) -> Result<()>,
+    ) -> Result<Option<Termination>> {
         let w = self.wiring;
         let h = self.step;
         // t_k = k h, as the native loop (SPEC §9): no drift from summing.
@@ -331,12 +370,12 @@ impl Session<'_> {
             *dst = self.controller_out[src];
         }
         self.plant.set_real(&w.to_plant.inputs, &self.plant_in)?;
-        samples.push(Sample {
+        sink(&Sample {
             t,
             reference: paper_reference(t),
             plant: fmu_names::plant_outputs_from_values(&self.plant_out)?,
             controller: fmu_names::controller_outputs_from_values(&self.controller_out)?,
-        });
+        })?;
         if let Err(e) = self.plant.do_step(t, h) {
             return Ok(Some(Termination::NonFinite {
                 t: t + h,
@@ -346,11 +385,28 @@ impl Session<'_> {
         Ok(None)
     }
 
-    /// The remaining steps; returns how the run ended.
+    /// The remaining steps into `samples`; returns how the run ended. The buffer is reserved up
+    /// front, so a run too long to hold is refused here rather than aborting on an allocation.
     pub fn run_into(&mut self, samples: &mut Vec<Sample>) -> Result<Termination> {
-        samples.reserve(self.steps - self.k.min(self.steps));
+        let remaining = self.steps - self.k.min(self.steps);
+        samples.try_reserve_exact(remaining).map_err(|_| {
+            anyhow!(
+                "holding the {remaining} samples of this run in memory needs {:.1} GB, more than can be allocated; stream it instead",
+                remaining as f64 * std::mem::size_of::<Sample>() as f64 / 1e9
+            )
+        })?;
+        self.run_with(&mut |s: &Sample| {
+            samples.push(*s);
+            Ok(())
+        })
+    }
+
+    /// The remaining steps, each sample handed to `sink`; returns how the run ended. Checks for
+    /// a stop request (Ctrl-C) every step.
+    pub fn run_with(&mut self, sink: &mut dyn FnMut(&Sample) -> Result<()>) -> Result<Termination> {
         while self.k < self.steps {
-            if let Some(end) = self.step(samples)? {
+            crate::interrupt::check()?;
+            if let Some(end) = self.step_with(sink)? {
                 return Ok(end);
             }
         }

@@ -9,12 +9,12 @@ use anyhow::Result;
 use rayon::prelude::*;
 use sim::{Metrics, Scenario};
 
-use crate::evaluate::{self, Evaluated, GainsInfo};
-use crate::figures::{self, Run};
+use crate::evaluate::{self, GainsInfo};
+use crate::figures::{self, Decimated, Run};
 use crate::master::ClosedLoopFmus;
 use crate::output::{self, OutputDir};
 use crate::plots;
-use crate::report::{self, ReportContext, RunSummary, ScenarioResult};
+use crate::report::{self, ReportContext, RunSummary, RunSummaryBuilder, ScenarioResult};
 use crate::spec::{ControllerChoice, RunSpec};
 
 /// What to run.
@@ -65,6 +65,14 @@ fn csv_row(
     row
 }
 
+/// One run of the study, streamed: no trace, only what the outputs use.
+struct PaperRun {
+    metrics: Metrics,
+    authority: f64,
+    summary: RunSummary,
+    figure: Decimated,
+}
+
 /// What the study produced.
 pub struct PaperOutcome {
     pub dir: PathBuf,
@@ -101,9 +109,24 @@ pub fn run(fmus: &ClosedLoopFmus, options: &PaperOptions) -> Result<PaperOutcome
                 spec
             })
             .collect();
-        let runs: Vec<Evaluated> = specs
+        // Streamed: each run keeps its metrics, its report summary and what its figures plot.
+        let runs: Vec<PaperRun> = specs
             .par_iter()
-            .map(|spec| evaluate::evaluate(fmus, spec, &gains))
+            .map(|spec| {
+                let mut figure = Decimated::new(spec.steps());
+                let mut summary = RunSummaryBuilder::new(spec.fault_time, epsilon_delta);
+                let scored = evaluate::evaluate_streaming(fmus, spec, &gains, &mut |s| {
+                    figure.push(s);
+                    summary.push(s);
+                    Ok(())
+                })?;
+                Ok(PaperRun {
+                    summary: summary.finish(spec.controller, scored.metrics.clone()),
+                    metrics: scored.metrics,
+                    authority: scored.authority,
+                    figure,
+                })
+            })
             .collect::<Result<_>>()?;
         let authority = evaluate::authority(&specs[0]);
         println!(
@@ -147,7 +170,7 @@ pub fn run(fmus: &ClosedLoopFmus, options: &PaperOptions) -> Result<PaperOutcome
             .zip(&runs)
             .map(|(spec, e)| Run {
                 controller: spec.controller,
-                trace: &e.trace,
+                samples: &e.figure,
             })
             .collect();
         let stems = figures::scenario_figures(
@@ -162,19 +185,7 @@ pub fn run(fmus: &ClosedLoopFmus, options: &PaperOptions) -> Result<PaperOutcome
             scenario,
             authority,
             fault_time: specs[0].fault_time,
-            runs: specs
-                .iter()
-                .zip(runs)
-                .map(|(spec, e)| {
-                    RunSummary::new(
-                        spec.controller,
-                        e.metrics,
-                        &e.trace,
-                        spec.fault_time,
-                        epsilon_delta,
-                    )
-                })
-                .collect(),
+            runs: runs.into_iter().map(|e| e.summary).collect(),
         });
     }
     let claims = report::claims(&results, epsilon_delta);

@@ -45,6 +45,7 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
+    /// The summary of a kept trace (what [`RunSummaryBuilder`] gives when fed its samples).
     pub fn new(
         controller: ControllerChoice,
         metrics: Metrics,
@@ -52,60 +53,97 @@ impl RunSummary {
         fault_time: Option<f64>,
         epsilon_delta: f64,
     ) -> Self {
-        let onset = fault_time.unwrap_or(0.0);
-        let k0 = trace
-            .samples
-            .iter()
-            .position(|s| s.t >= onset - 1e-9)
-            .unwrap_or(trace.samples.len());
-        let after = &trace.samples[k0.min(trace.samples.len())..];
-        let rho_bar_at_onset = after.first().map_or(0.0, |s| s.controller.rho_bar);
-        let (mut rise, mut outside) = (0.0, 0.0);
-        for w in after.windows(2) {
-            let d = w[1].controller.rho_bar - w[0].controller.rho_bar;
+        let mut builder = RunSummaryBuilder::new(fault_time, epsilon_delta);
+        for s in &trace.samples {
+            builder.push(s);
+        }
+        builder.finish(controller, metrics)
+    }
+}
+
+/// A [`RunSummary`] gathered while the run goes on, without its samples: everything it needs
+/// is a running sum, count or maximum over the samples from the fault onset on.
+#[derive(Debug, Clone)]
+pub struct RunSummaryBuilder {
+    onset: f64,
+    epsilon_delta: f64,
+    /// Samples from the onset on.
+    after: usize,
+    rho_bar_at_onset: Option<f64>,
+    /// ρ̄ and ‖δ‖ of the previous sample after the onset.
+    previous: Option<(f64, f64)>,
+    rise: f64,
+    outside: f64,
+    n_outside: usize,
+    true_fault_max: [f64; 8],
+    rho_bar_max: f64,
+    delta_max: f64,
+}
+
+impl RunSummaryBuilder {
+    pub fn new(fault_time: Option<f64>, epsilon_delta: f64) -> Self {
+        RunSummaryBuilder {
+            onset: fault_time.unwrap_or(0.0),
+            epsilon_delta,
+            after: 0,
+            rho_bar_at_onset: None,
+            previous: None,
+            rise: 0.0,
+            outside: 0.0,
+            n_outside: 0,
+            true_fault_max: [0.0; 8],
+            rho_bar_max: 0.0,
+            delta_max: 0.0,
+        }
+    }
+
+    /// The next sample, in order.
+    pub fn push(&mut self, s: &sim::Sample) {
+        let rho = s.controller.rho_bar;
+        self.rho_bar_max = self.rho_bar_max.max(rho);
+        // From the first sample at or after the onset, every later one.
+        if self.after == 0 && s.t < self.onset - 1e-9 {
+            return;
+        }
+        self.after += 1;
+        let delta = s.controller.delta.norm();
+        self.rho_bar_at_onset.get_or_insert(rho);
+        if let Some((previous_rho, previous_delta)) = self.previous {
+            let d = rho - previous_rho;
             if d > 0.0 {
-                rise += d;
-                if w[0].controller.delta.norm() > epsilon_delta {
-                    outside += d;
+                self.rise += d;
+                if previous_delta > self.epsilon_delta {
+                    self.outside += d;
                 }
             }
         }
-        let n_outside = after
-            .iter()
-            .filter(|s| s.controller.delta.norm() > epsilon_delta)
-            .count();
-        let true_fault_max = std::array::from_fn(|i| {
-            after
-                .iter()
-                .map(|s| {
-                    if i < 4 {
-                        s.plant.fa_true[i].abs()
-                    } else {
-                        s.plant.fs_true[2 + i - 4].abs()
-                    }
-                })
-                .fold(0.0, f64::max)
-        });
+        self.previous = Some((rho, delta));
+        self.n_outside += usize::from(delta > self.epsilon_delta);
+        for (i, m) in self.true_fault_max.iter_mut().enumerate() {
+            let f = if i < 4 {
+                s.plant.fa_true[i]
+            } else {
+                s.plant.fs_true[2 + i - 4]
+            };
+            *m = m.max(f.abs());
+        }
+        self.delta_max = self.delta_max.max(delta);
+    }
+
+    pub fn finish(&self, controller: ControllerChoice, metrics: Metrics) -> RunSummary {
         RunSummary {
             controller,
-            rho_bar_at_onset,
-            rho_bar_max: trace
-                .samples
-                .iter()
-                .map(|s| s.controller.rho_bar)
-                .fold(0.0, f64::max),
-            rho_rise: rise,
-            rho_rise_outside: outside,
-            delta_outside: if after.is_empty() {
+            rho_bar_at_onset: self.rho_bar_at_onset.unwrap_or(0.0),
+            rho_bar_max: self.rho_bar_max,
+            rho_rise: self.rise,
+            rho_rise_outside: self.outside,
+            delta_outside: if self.after == 0 {
                 0.0
             } else {
-                n_outside as f64 / after.len() as f64
+                self.n_outside as f64 / self.after as f64
             },
-            delta_max: after
-                .iter()
-                .map(|s| s.controller.delta.norm())
-                .fold(0.0, f64::max),
-            true_fault_max,
+            delta_max: self.delta_max,
+            true_fault_max: self.true_fault_max,
             metrics,
         }
     }

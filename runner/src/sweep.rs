@@ -8,8 +8,9 @@
 //! exactly the rows the unsharded sweep computes, and `merge` — rows sorted by run index — gives
 //! a byte-identical `runs.csv`.
 
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufRead as _, BufReader, BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
@@ -18,9 +19,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use sim::{Metrics, Scenario};
 
-use crate::evaluate::{GainsInfo, score};
+use crate::evaluate::{GainsInfo, evaluate_streaming};
 use crate::master::ClosedLoopFmus;
 use crate::params::{self, Param};
+use crate::quantiles::Values;
 use crate::spec::{ControllerChoice, RunSpec, Value};
 
 /// How the runs are chosen.
@@ -275,7 +277,8 @@ impl Sweep {
         columns.join(",")
     }
 
-    fn row(&self, point: &Point, m: &Metrics, end_time: f64) -> String {
+    /// Run `point`'s row of `runs.csv`.
+    pub fn row(&self, point: &Point, m: &Metrics, end_time: f64) -> String {
         let mut row = point.run.to_string();
         if let Some(s) = point.seed {
             write!(row, ",{s}").expect("write to a string");
@@ -344,22 +347,47 @@ pub struct Record {
     pub shard: Option<Shard>,
 }
 
-/// Runs the shard's share of the sweep (all of it without a shard) on every core; returns
-/// `runs.csv`'s text (header, then rows by run index).
+/// Runs per block: a block's rows are computed in parallel, then written in run order before
+/// the next block starts, so memory holds one block's rows whatever `--runs` is.
+const BLOCK: usize = 4096;
+
+/// What a sweep, a shard or a merge wrote.
+pub struct Written {
+    pub record: Record,
+    pub rows: usize,
+    /// For a whole sweep (not a shard).
+    pub summary: Option<Summary>,
+}
+
+/// The runs of a shard (all of them without one): `first`, `first + step`, … below `total`.
+fn shard_runs(total: usize, shard: Option<Shard>) -> (usize, usize, usize) {
+    let (first, step) = shard.map_or((0, 1), |s| (s.k, s.n));
+    let count = if first >= total {
+        0
+    } else {
+        (total - first).div_ceil(step)
+    };
+    (first, step, count)
+}
+
+/// Runs the shard's share of the sweep (all of it without a shard) on every core, streaming
+/// `runs.csv` into `dir` (header, then rows by run index) as the blocks of runs finish, then
+/// writes `sweep.json` and, for a whole sweep, the summary. No sample and no row is kept
+/// beyond the block being written; the summary's quantiles are exact ([`crate::quantiles`]).
 pub fn execute(
+    dir: &Path,
     fmus: &ClosedLoopFmus,
     sweep: &Sweep,
     gains: &GainsInfo,
     shard: Option<Shard>,
     progress: bool,
-) -> Result<String> {
-    let runs: Vec<usize> = (0..sweep.total_runs())
-        .filter(|&i| shard.is_none_or(|s| s.contains(i)))
-        .collect();
+) -> Result<Written> {
+    let record = sweep.record(gains, fmus, shard);
+    let (first, step, count) = shard_runs(sweep.total_runs(), shard);
     let bar = if progress {
-        ProgressBar::new(runs.len() as u64)
+        ProgressBar::new(count as u64)
     } else {
-        ProgressBar::with_draw_target(Some(runs.len() as u64), ProgressDrawTarget::hidden())
+        ProgressBar::with_draw_target(Some(count as u64), ProgressDrawTarget::hidden())
     };
     bar.set_style(
         ProgressStyle::with_template(
@@ -368,154 +396,294 @@ pub fn execute(
         .expect("a valid template")
         .progress_chars("=> "),
     );
-    let rows: Result<Vec<String>> = runs
-        .par_iter()
-        .map_init(Vec::new, |buffer, &i| {
-            let point = sweep.point(i);
-            let spec = sweep.spec(&point);
-            let trace = fmus
-                .run_reusing(&spec, std::mem::take(buffer))
-                .with_context(|| {
-                    let values: Vec<String> = sweep
-                        .params
-                        .iter()
-                        .zip(&point.values)
-                        .map(|(p, v)| format!("{} = {v}", p.name))
-                        .collect();
-                    format!("run {i} ({})", values.join(", "))
-                })?;
-            let metrics = score(&trace, &spec, gains);
-            let end_time = match &trace.termination {
-                sim::Termination::Completed => spec.steps() as f64 * spec.step,
-                sim::Termination::NonFinite { t, .. } => *t,
-            };
-            *buffer = trace.samples;
-            bar.inc(1);
-            Ok(sweep.row(&point, &metrics, end_time))
-        })
-        .collect();
-    bar.finish_and_clear();
-    let mut text = sweep.header();
-    text.push('\n');
-    for row in rows? {
-        text.push_str(&row);
-        text.push('\n');
+    let mut csv = RowsFile::create(dir, &record.header)?;
+    let mut summary = shard
+        .is_none()
+        .then(|| SummaryBuilder::new(&record, dir))
+        .transpose()?;
+    for start in (0..count).step_by(BLOCK) {
+        crate::interrupt::check()?;
+        let rows: Vec<String> = (start..(start + BLOCK).min(count))
+            .into_par_iter()
+            .map(|j| {
+                let i = first + j * step;
+                let point = sweep.point(i);
+                let spec = sweep.spec(&point);
+                let scored =
+                    evaluate_streaming(fmus, &spec, gains, &mut |_| Ok(())).with_context(|| {
+                        let values: Vec<String> = sweep
+                            .params
+                            .iter()
+                            .zip(&point.values)
+                            .map(|(p, v)| format!("{} = {v}", p.name))
+                            .collect();
+                        format!("run {i} ({})", values.join(", "))
+                    })?;
+                bar.inc(1);
+                Ok(sweep.row(&point, &scored.metrics, scored.end_time(&spec)))
+            })
+            .collect::<Result<_>>()?;
+        for row in &rows {
+            csv.write(row)?;
+            if let Some(summary) = &mut summary {
+                summary.add_line(row)?;
+            }
+        }
     }
-    Ok(text)
+    bar.finish_and_clear();
+    csv.finish()?;
+    finish_outputs(dir, record, count, summary)
 }
 
-/// Reads a shard's or a sweep's directory: its `sweep.json` and `runs.csv`.
-fn read_part(dir: &Path) -> Result<(Record, String)> {
+/// Writes `sweep.json` and, with a summary, `summary.json` and its figure.
+fn finish_outputs(
+    dir: &Path,
+    record: Record,
+    rows: usize,
+    summary: Option<SummaryBuilder>,
+) -> Result<Written> {
+    crate::output::write_file(
+        dir,
+        "sweep.json",
+        (serde_json::to_string_pretty(&record)? + "\n").as_bytes(),
+    )?;
+    let summary = match summary {
+        None => None,
+        Some(builder) => {
+            let (summary, plotted, every) = builder.finish()?;
+            crate::output::write_file(
+                dir,
+                "summary.json",
+                (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+            )?;
+            crate::figures::sweep_summary(
+                dir,
+                &format!("{} × {}", record.scenario, record.controller),
+                &summary,
+                &plotted,
+                every,
+                &record.success,
+            )?;
+            Some(summary)
+        }
+    };
+    Ok(Written {
+        record,
+        rows,
+        summary,
+    })
+}
+
+/// `runs.csv` being written, row by row.
+struct RowsFile {
+    out: BufWriter<File>,
+    path: PathBuf,
+}
+
+impl RowsFile {
+    fn create(dir: &Path, header: &str) -> Result<Self> {
+        let path = dir.join("runs.csv");
+        let file = File::create(&path).with_context(|| format!("writing {}", path.display()))?;
+        let mut rows = RowsFile {
+            out: BufWriter::with_capacity(1 << 16, file),
+            path,
+        };
+        rows.write(header)?;
+        Ok(rows)
+    }
+
+    fn write(&mut self, line: &str) -> Result<()> {
+        self.out
+            .write_all(line.as_bytes())
+            .and_then(|()| self.out.write_all(b"\n"))
+            .with_context(|| format!("writing {}", self.path.display()))
+    }
+
+    fn finish(mut self) -> Result<()> {
+        self.out
+            .flush()
+            .with_context(|| format!("writing {}", self.path.display()))
+    }
+}
+
+/// Reads a shard's or a sweep's `sweep.json`.
+fn read_record(dir: &Path) -> Result<Record> {
     let json = dir.join("sweep.json");
-    let record: Record = serde_json::from_str(
+    serde_json::from_str(
         &std::fs::read_to_string(&json).with_context(|| format!("reading {}", json.display()))?,
     )
-    .with_context(|| format!("{} is not a sweep record", json.display()))?;
-    let csv = dir.join("runs.csv");
-    let text =
-        std::fs::read_to_string(&csv).with_context(|| format!("reading {}", csv.display()))?;
-    Ok((record, text))
+    .with_context(|| format!("{} is not a sweep record", json.display()))
 }
 
-/// Joins shards' outputs into the sweep's: checks they are shards of one sweep and cover it
-/// exactly once, then sorts the rows by run index. Returns the record (no shard) and
-/// `runs.csv`'s text.
-pub fn merge(dirs: &[PathBuf]) -> Result<(Record, String)> {
-    if dirs.is_empty() {
-        bail!("merge needs the shards' output directories");
-    }
-    let mut parts = Vec::new();
-    for dir in dirs {
-        parts.push((dir, read_part(dir)?));
-    }
-    let (first_dir, (first, _)) = &parts[0];
-    let unsharded = |r: &Record| Record {
-        shard: None,
-        ..r.clone()
-    };
-    let mut rows: BTreeMap<usize, String> = BTreeMap::new();
-    let mut shards_seen = std::collections::BTreeSet::new();
-    for (dir, (record, text)) in &parts {
-        if unsharded(record) != unsharded(first) {
-            bail!(
-                "{} is not a shard of the same sweep as {} (their sweep.json differ beyond the shard)",
-                dir.display(),
-                first_dir.display()
-            );
+/// Shards checked to be one whole sweep, by their records, before any row is read.
+pub struct MergePlan {
+    record: Record,
+    /// The shards' directories, by shard index K.
+    shards: Vec<PathBuf>,
+}
+
+impl MergePlan {
+    /// Checks that the directories are the shards of one sweep, each once, none missing.
+    pub fn open(dirs: &[PathBuf]) -> Result<Self> {
+        if dirs.is_empty() {
+            bail!("merge needs the shards' output directories");
         }
-        let shard = record.shard;
-        if let Some(s) = shard {
-            if first.shard.map(|f| f.n) != Some(s.n) {
-                bail!("{}: shard {s} of a different split", dir.display());
-            }
-            if !shards_seen.insert(s.k) {
-                bail!("shard {s} is given twice ({})", dir.display());
-            }
-        } else if parts.len() > 1 {
-            bail!(
-                "{} is a whole sweep, not a shard; merge joins shards",
-                dir.display()
-            );
-        }
-        let mut lines = text.lines();
-        if lines.next() != Some(record.header.as_str()) {
-            bail!(
-                "{}/runs.csv does not start with the header its sweep.json records",
-                dir.display()
-            );
-        }
-        for line in lines {
-            let run: usize = line
-                .split(',')
-                .next()
-                .and_then(|r| r.parse().ok())
-                .ok_or_else(|| anyhow!("{}/runs.csv: a row without a run index", dir.display()))?;
-            if shard.is_some_and(|s| !s.contains(run)) || run >= record.runs {
+        let records = dirs
+            .iter()
+            .map(|d| read_record(d))
+            .collect::<Result<Vec<_>>>()?;
+        let first = &records[0];
+        let unsharded = |r: &Record| Record {
+            shard: None,
+            ..r.clone()
+        };
+        let n = first.shard.map_or(1, |s| s.n);
+        let mut shards: Vec<Option<PathBuf>> = vec![None; n];
+        for (dir, record) in dirs.iter().zip(&records) {
+            if unsharded(record) != unsharded(first) {
                 bail!(
-                    "{}/runs.csv: run {run} does not belong to shard {}",
+                    "{} is not a shard of the same sweep as {} (their sweep.json differ beyond the shard)",
                     dir.display(),
-                    shard.map(|s| s.to_string()).unwrap_or_default()
+                    dirs[0].display()
                 );
             }
-            if rows.insert(run, line.to_string()).is_some() {
-                bail!("run {run} appears twice ({})", dir.display());
-            }
+            let k = match record.shard {
+                Some(s) => {
+                    if first.shard.map(|f| f.n) != Some(s.n) {
+                        bail!("{}: shard {s} of a different split", dir.display());
+                    }
+                    if shards[s.k].is_some() {
+                        bail!("shard {s} is given twice ({})", dir.display());
+                    }
+                    s.k
+                }
+                None if dirs.len() > 1 => bail!(
+                    "{} is a whole sweep, not a shard; merge joins shards",
+                    dir.display()
+                ),
+                None => 0,
+            };
+            shards[k] = Some(dir.clone());
         }
-    }
-    if let Some(s) = first.shard {
-        let missing: Vec<String> = (0..s.n)
-            .filter(|k| !shards_seen.contains(k))
-            .map(|k| format!("{k}/{}", s.n))
+        let missing: Vec<String> = (0..n)
+            .filter(|&k| shards[k].is_none())
+            .map(|k| format!("{k}/{n}"))
             .collect();
         if !missing.is_empty() {
             bail!("missing shards: {}", missing.join(", "));
         }
+        Ok(MergePlan {
+            record: unsharded(first),
+            shards: shards.into_iter().flatten().collect(),
+        })
     }
-    if rows.len() != first.runs {
-        let missing: Vec<String> = (0..first.runs)
-            .filter(|i| !rows.contains_key(i))
-            .take(10)
-            .map(|i| i.to_string())
-            .collect();
-        bail!(
-            "the shards hold {} of {} runs; missing runs {}{}",
-            rows.len(),
-            first.runs,
-            missing.join(", "),
-            if first.runs - rows.len() > 10 {
-                ", …"
-            } else {
-                ""
+
+    /// Streams the shards' rows into `dir/runs.csv` in run order — run i is the next row of
+    /// shard i mod N, so each shard is read once, front to back, and nothing is held but one
+    /// line and a small read buffer per shard — checking every run is there exactly once;
+    /// then writes `sweep.json` and the summary.
+    pub fn write(self, dir: &Path) -> Result<Written> {
+        let MergePlan { record, shards } = self;
+        let n = shards.len();
+        raise_open_file_limit(n + 64);
+        // 64 MB of read buffers in all, 4–64 kB per shard.
+        let buffer = ((64 << 20) / n).clamp(4 << 10, 64 << 10);
+        let mut readers = shards
+            .iter()
+            .map(|d| {
+                let path = d.join("runs.csv");
+                let file =
+                    File::open(&path).with_context(|| format!("reading {}", path.display()))?;
+                Ok((BufReader::with_capacity(buffer, file), d))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let mut line = String::new();
+        let mut header_ok = Vec::with_capacity(n);
+        for (reader, d) in &mut readers {
+            header_ok.push(next_line(reader, d, &mut line)? && line == record.header);
+        }
+        if let Some(k) = header_ok.iter().position(|ok| !ok) {
+            bail!(
+                "{}/runs.csv does not start with the header its sweep.json records",
+                shards[k].display()
+            );
+        }
+        let mut csv = RowsFile::create(dir, &record.header)?;
+        let mut summary = SummaryBuilder::new(&record, dir)?;
+        for i in 0..record.runs {
+            if i % BLOCK == 0 {
+                crate::interrupt::check()?;
             }
-        );
+            let (reader, d) = &mut readers[i % n];
+            let shard = format!("{}/{n}", i % n);
+            if !next_line(reader, d, &mut line)? {
+                bail!(
+                    "{}/runs.csv (shard {shard}) ends before run {i}: the shards hold fewer than the sweep's {} runs",
+                    d.display(),
+                    record.runs
+                );
+            }
+            let run: usize = line
+                .split(',')
+                .next()
+                .and_then(|r| r.parse().ok())
+                .ok_or_else(|| anyhow!("{}/runs.csv: a row without a run index", d.display()))?;
+            if run != i {
+                bail!(
+                    "{}/runs.csv: run {run} where shard {shard} holds run {i} next (a shard holds the runs i with i mod N = K, once each, in order)",
+                    d.display()
+                );
+            }
+            csv.write(&line)?;
+            summary.add_line(&line)?;
+        }
+        for (reader, d) in &mut readers {
+            if next_line(reader, d, &mut line)? {
+                bail!(
+                    "{}/runs.csv: rows beyond the sweep's {} runs (`{line}`)",
+                    d.display(),
+                    record.runs
+                );
+            }
+        }
+        csv.finish()?;
+        let rows = record.runs;
+        finish_outputs(dir, record, rows, Some(summary))
     }
-    let mut text = first.header.clone();
-    text.push('\n');
-    for row in rows.values() {
-        text.push_str(row);
-        text.push('\n');
+}
+
+/// The next line of a shard's `runs.csv` into `line`, without its line end (as `str::lines`);
+/// false at the end of the file.
+fn next_line(reader: &mut BufReader<File>, d: &Path, line: &mut String) -> Result<bool> {
+    line.clear();
+    let read = reader
+        .read_line(line)
+        .with_context(|| format!("reading {}/runs.csv", d.display()))?;
+    if line.ends_with('\n') {
+        line.pop();
+        if line.ends_with('\r') {
+            line.pop();
+        }
     }
-    Ok((unsharded(first), text))
+    Ok(read > 0)
+}
+
+/// A merge of N shards holds N files open at once: lift the soft limit towards the hard one
+/// (best effort; opening then fails with the system's message if it is still too low).
+fn raise_open_file_limit(wanted: usize) {
+    #[cfg(unix)]
+    // SAFETY: getrlimit/setrlimit on a valid struct.
+    unsafe {
+        let mut limit: libc::rlimit = std::mem::zeroed();
+        if libc::getrlimit(libc::RLIMIT_NOFILE, &mut limit) == 0
+            && (limit.rlim_cur as usize) < wanted
+        {
+            limit.rlim_cur = (wanted as libc::rlim_t).min(limit.rlim_max);
+            libc::setrlimit(libc::RLIMIT_NOFILE, &limit);
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = wanted;
 }
 
 /// Success rate and RMS of the runs, overall and per bin of the first parameter.
@@ -580,52 +748,75 @@ fn spread(values: impl Iterator<Item = f64>) -> Spread {
     }
 }
 
+/// Where the summary's cells are in a row of `runs.csv`.
+struct RowColumns {
+    run: usize,
+    x: usize,
+    success: usize,
+    stable: usize,
+    rms_z: usize,
+    rms_phi: usize,
+}
+
+impl RowColumns {
+    fn new(record: &Record) -> Result<Self> {
+        let header: Vec<&str> = record.header.split(',').collect();
+        let column = |name: &str| {
+            header
+                .iter()
+                .position(|c| *c == name)
+                .ok_or_else(|| anyhow!("runs.csv has no column `{name}`"))
+        };
+        let first_param = record
+            .params
+            .first()
+            .and_then(|p| p.split('=').next())
+            .ok_or_else(|| anyhow!("the sweep has no parameter"))?;
+        Ok(RowColumns {
+            run: column("run")?,
+            x: column(first_param)?,
+            success: column("success")?,
+            stable: column("stable")?,
+            rms_z: column("rms_after_z")?,
+            rms_phi: column("rms_after_phi")?,
+        })
+    }
+
+    /// The run index and what the summary needs of one row.
+    fn parse(&self, line: &str) -> Result<(usize, RunRow)> {
+        let cells: Vec<&str> = line.split(',').collect();
+        let bad = || anyhow!("runs.csv: bad row `{line}`");
+        let f =
+            |c: usize| -> Result<f64> { cells.get(c).and_then(|s| s.parse().ok()).ok_or_else(bad) };
+        let run = cells
+            .get(self.run)
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(bad)?;
+        Ok((
+            run,
+            RunRow {
+                x: f(self.x)?,
+                success: cells.get(self.success) == Some(&"true"),
+                stable: cells.get(self.stable) == Some(&"true"),
+                rms_z: f(self.rms_z)?,
+                rms_phi: f(self.rms_phi)?,
+            },
+        ))
+    }
+}
+
 /// Parses `runs.csv` for the summary: the first parameter and four metrics per run.
 pub fn parse_rows(record: &Record, csv: &str) -> Result<Vec<RunRow>> {
-    let header: Vec<&str> = record.header.split(',').collect();
-    let column = |name: &str| {
-        header
-            .iter()
-            .position(|c| *c == name)
-            .ok_or_else(|| anyhow!("runs.csv has no column `{name}`"))
-    };
-    let first_param = record
-        .params
-        .first()
-        .and_then(|p| p.split('=').next())
-        .ok_or_else(|| anyhow!("the sweep has no parameter"))?;
-    let (cx, cs, cst, cz, cp) = (
-        column(first_param)?,
-        column("success")?,
-        column("stable")?,
-        column("rms_after_z")?,
-        column("rms_after_phi")?,
-    );
+    let columns = RowColumns::new(record)?;
     csv.lines()
         .skip(1)
-        .map(|line| {
-            let cells: Vec<&str> = line.split(',').collect();
-            let f = |c: usize| -> Result<f64> {
-                cells
-                    .get(c)
-                    .and_then(|s| s.parse().ok())
-                    .ok_or_else(|| anyhow!("runs.csv: bad row `{line}`"))
-            };
-            Ok(RunRow {
-                x: f(cx)?,
-                success: cells.get(cs) == Some(&"true"),
-                stable: cells.get(cst) == Some(&"true"),
-                rms_z: f(cz)?,
-                rms_phi: f(cp)?,
-            })
-        })
+        .map(|line| columns.parse(line).map(|(_, row)| row))
         .collect()
 }
 
-/// The summary of a complete sweep.
-pub fn summarize(record: &Record, rows: &[RunRow]) -> Summary {
-    let n = rows.len();
-    let successes = rows.iter().filter(|r| r.success).count();
+/// The summary's first parameter: its name and the bins' edges of a Monte-Carlo sweep (ten
+/// equal bins over [LO, HI]; grids have one bin per value instead).
+fn first_parameter(record: &Record) -> (String, Vec<(f64, f64)>) {
     let param = record.params.first().cloned().unwrap_or_default();
     let name = param.split('=').next().unwrap_or_default().to_string();
     let range: Vec<f64> = param
@@ -635,6 +826,239 @@ pub fn summarize(record: &Record, rows: &[RunRow]) -> Summary {
         .split(':')
         .filter_map(|s| s.parse().ok())
         .collect();
+    let (lo, hi) = (
+        range.first().copied().unwrap_or(0.0),
+        range.get(1).copied().unwrap_or(0.0),
+    );
+    let bins = if hi > lo { 10 } else { 1 };
+    let edges = (0..bins)
+        .map(|b| {
+            (
+                params::grid_value(lo, hi, bins + 1, b),
+                params::grid_value(lo, hi, bins + 1, b + 1),
+            )
+        })
+        .collect();
+    (name, edges)
+}
+
+/// Whether Monte-Carlo bin `b` of `bins` over [lo, hi) holds x (the last bin includes hi).
+fn in_bin(x: f64, (lo, hi): (f64, f64), b: usize, bins: usize) -> bool {
+    x >= lo && (x < hi || (b + 1 == bins && x <= hi))
+}
+
+/// A non-finite RMS counts as +∞ in the quantiles.
+fn ranked(x: f64) -> f64 {
+    if x.is_finite() { x } else { f64::INFINITY }
+}
+
+/// Median, 90th percentile and maximum of `values`, exactly as [`spread`] of the same numbers.
+fn spread_of(values: &mut Values) -> Result<Spread> {
+    let n = values.len();
+    if n == 0 {
+        return Ok(Spread {
+            median: f64::NAN,
+            p90: f64::NAN,
+            max: f64::NAN,
+        });
+    }
+    let rank = |q: f64| ((n - 1) as f64 * q).round() as usize;
+    let v = values.select(&[rank(0.5), rank(0.9), n - 1])?;
+    Ok(Spread {
+        median: v[0],
+        p90: v[1],
+        max: v[2],
+    })
+}
+
+/// One bin being gathered.
+struct BinValues {
+    lo: f64,
+    hi: f64,
+    runs: usize,
+    successes: usize,
+    z: Values,
+    phi: Values,
+}
+
+impl BinValues {
+    fn new(lo: f64, hi: f64, dir: &Path, limit: usize) -> Self {
+        BinValues {
+            lo,
+            hi,
+            runs: 0,
+            successes: 0,
+            z: Values::with_limit(dir, limit),
+            phi: Values::with_limit(dir, limit),
+        }
+    }
+
+    fn add(&mut self, r: &RunRow) -> Result<()> {
+        self.runs += 1;
+        self.successes += usize::from(r.success);
+        self.z.push(ranked(r.rms_z))?;
+        self.phi.push(ranked(r.rms_phi))
+    }
+
+    fn finish(mut self) -> Result<Bin> {
+        Ok(Bin {
+            lo: self.lo,
+            hi: self.hi,
+            runs: self.runs,
+            success_rate: if self.runs == 0 {
+                f64::NAN
+            } else {
+                self.successes as f64 / self.runs as f64
+            },
+            median_rms_after_z: spread_of(&mut self.z)?.median,
+            median_rms_after_phi: spread_of(&mut self.phi)?.median,
+        })
+    }
+}
+
+/// Points the summary figure shows per sweep at most; larger sweeps show every k-th run.
+pub const PLOTTED_RUNS: usize = 20_000;
+
+/// The summary of a sweep gathered row by row, in run order, in bounded memory: counts, and
+/// the values of the quantiles (kept exactly, spilled to a temporary file beyond
+/// [`crate::quantiles::MEMORY_LIMIT`]). The same figures as [`summarize`] of all the rows.
+/// A grid's bins (one per value of its first parameter, which varies slowest) arrive one
+/// after the other, so only the current one is open.
+pub struct SummaryBuilder {
+    columns: RowColumns,
+    grid: bool,
+    name: String,
+    runs: usize,
+    successes: usize,
+    stable: usize,
+    z: Values,
+    phi: Values,
+    /// Monte Carlo: every bin; grid: the current one.
+    open: Vec<BinValues>,
+    closed: Vec<Bin>,
+    plot_every: usize,
+    plotted: Vec<RunRow>,
+    dir: PathBuf,
+    limit: usize,
+}
+
+impl SummaryBuilder {
+    /// Temporary files (if any) go into `dir`, unnamed.
+    pub fn new(record: &Record, dir: &Path) -> Result<Self> {
+        Self::with_memory_limit(record, dir, crate::quantiles::MEMORY_LIMIT)
+    }
+
+    /// With at most `limit` values of each quantile in memory (the tests force the spill).
+    pub fn with_memory_limit(record: &Record, dir: &Path, limit: usize) -> Result<Self> {
+        let (name, edges) = first_parameter(record);
+        let grid = matches!(record.mode, Mode::Grid);
+        Ok(SummaryBuilder {
+            columns: RowColumns::new(record)?,
+            grid,
+            name,
+            runs: 0,
+            successes: 0,
+            stable: 0,
+            z: Values::with_limit(dir, limit),
+            phi: Values::with_limit(dir, limit),
+            open: if grid {
+                Vec::new()
+            } else {
+                edges
+                    .iter()
+                    .map(|&(lo, hi)| BinValues::new(lo, hi, dir, limit))
+                    .collect()
+            },
+            closed: Vec::new(),
+            plot_every: record.runs.div_ceil(PLOTTED_RUNS).max(1),
+            plotted: Vec::new(),
+            dir: dir.to_path_buf(),
+            limit,
+        })
+    }
+
+    /// The next row of `runs.csv`.
+    pub fn add_line(&mut self, line: &str) -> Result<()> {
+        let (run, row) = self.columns.parse(line)?;
+        self.add(run, row)
+    }
+
+    pub fn add(&mut self, run: usize, r: RunRow) -> Result<()> {
+        self.runs += 1;
+        self.successes += usize::from(r.success);
+        self.stable += usize::from(r.stable);
+        self.z.push(ranked(r.rms_z))?;
+        self.phi.push(ranked(r.rms_phi))?;
+        if self.grid {
+            // A bin per distinct value (==, as summarize's dedup), its lo the value that sorts
+            // first among equals (-0.0 before 0.0).
+            if self.open.first().is_none_or(|b| b.lo != r.x) {
+                if let Some(done) = self.open.pop() {
+                    self.closed.push(done.finish()?);
+                }
+                self.open
+                    .push(BinValues::new(r.x, r.x, &self.dir, self.limit));
+            }
+            let bin = &mut self.open[0];
+            if r.x.total_cmp(&bin.lo).is_lt() {
+                (bin.lo, bin.hi) = (r.x, r.x);
+            }
+            bin.add(&r)?;
+        } else {
+            let bins = self.open.len();
+            for (b, bin) in self.open.iter_mut().enumerate() {
+                if in_bin(r.x, (bin.lo, bin.hi), b, bins) {
+                    bin.add(&r)?;
+                }
+            }
+        }
+        if run.is_multiple_of(self.plot_every) {
+            self.plotted.push(r);
+        }
+        Ok(())
+    }
+
+    /// The summary, the rows the figure shows, and which share of the runs they are (1 in k).
+    pub fn finish(mut self) -> Result<(Summary, Vec<RunRow>, usize)> {
+        for bin in self.open.drain(..) {
+            self.closed.push(bin.finish()?);
+        }
+        let mut bins = self.closed;
+        if self.grid {
+            bins.sort_by(|a, b| a.lo.total_cmp(&b.lo));
+            if let Some(w) = bins.windows(2).find(|w| w[0].lo == w[1].lo) {
+                bail!(
+                    "runs.csv: the rows with {} = {} are not one after the other, as a grid's are",
+                    self.name,
+                    w[0].lo
+                );
+            }
+        }
+        let n = self.runs;
+        let summary = Summary {
+            runs: n,
+            stable: self.stable,
+            successes: self.successes,
+            success_rate: if n == 0 {
+                f64::NAN
+            } else {
+                self.successes as f64 / n as f64
+            },
+            rms_after_z: spread_of(&mut self.z)?,
+            rms_after_phi: spread_of(&mut self.phi)?,
+            by: self.name,
+            bins,
+        };
+        Ok((summary, self.plotted, self.plot_every))
+    }
+}
+
+/// The summary of a complete sweep from all its rows in memory: the kept reference for
+/// [`SummaryBuilder`] (tests).
+pub fn summarize(record: &Record, rows: &[RunRow]) -> Summary {
+    let n = rows.len();
+    let successes = rows.iter().filter(|r| r.success).count();
+    let (name, monte_carlo_edges) = first_parameter(record);
     // Grid: one bin per grid value; Monte Carlo: ten equal bins over [LO, HI].
     let edges: Vec<(f64, f64)> = match record.mode {
         Mode::Grid => {
@@ -643,23 +1067,8 @@ pub fn summarize(record: &Record, rows: &[RunRow]) -> Summary {
             xs.dedup();
             xs.into_iter().map(|x| (x, x)).collect()
         }
-        Mode::MonteCarlo { .. } => {
-            let (lo, hi) = (
-                range.first().copied().unwrap_or(0.0),
-                range.get(1).copied().unwrap_or(0.0),
-            );
-            let bins = if hi > lo { 10 } else { 1 };
-            (0..bins)
-                .map(|b| {
-                    (
-                        params::grid_value(lo, hi, bins + 1, b),
-                        params::grid_value(lo, hi, bins + 1, b + 1),
-                    )
-                })
-                .collect()
-        }
+        Mode::MonteCarlo { .. } => monte_carlo_edges,
     };
-    let last = edges.len().saturating_sub(1);
     let bins = edges
         .iter()
         .enumerate()
@@ -668,7 +1077,7 @@ pub fn summarize(record: &Record, rows: &[RunRow]) -> Summary {
                 .iter()
                 .filter(|r| match record.mode {
                     Mode::Grid => r.x == lo,
-                    Mode::MonteCarlo { .. } => r.x >= lo && (r.x < hi || (b == last && r.x <= hi)),
+                    Mode::MonteCarlo { .. } => in_bin(r.x, (lo, hi), b, edges.len()),
                 })
                 .collect();
             let rate = if inside.is_empty() {
@@ -728,6 +1137,119 @@ mod tests {
         assert!(draws.iter().all(|&u| (0.0..1.0).contains(&u)));
         let mean = draws.iter().sum::<f64>() / draws.len() as f64;
         assert!((mean - 0.5).abs() < 0.01, "mean {mean}");
+    }
+
+    fn record(mode: Mode, param: &str, runs: usize) -> Record {
+        Record {
+            format: 1,
+            scenario: "actuator".into(),
+            controller: "proposed".into(),
+            params: vec![param.into()],
+            mode,
+            runs,
+            duration: 1.0,
+            step: 1e-3,
+            success: Success {
+                max_rms_z: 0.1,
+                max_rms_angle: 0.05,
+            },
+            gains: String::new(),
+            plant_guid: String::new(),
+            controller_guid: String::new(),
+            header: format!(
+                "run,{},{}",
+                param.split('=').next().unwrap(),
+                METRIC_COLUMNS.join(",")
+            ),
+            shard: None,
+        }
+    }
+
+    /// The streamed summary — values spilled to a file after 5 per quantile — equals the kept
+    /// reference over all rows in memory, for Monte-Carlo bins and for grid bins, with NaN,
+    /// infinite, signed-zero and repeated RMS values.
+    #[test]
+    fn the_streamed_summary_equals_the_buffered_one_when_spilled() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut state = 3u64;
+        let mut next = move || {
+            state = mix64(state);
+            state
+        };
+        for (mode, param, n) in [
+            (
+                Mode::MonteCarlo { runs: 0, seed: 1 },
+                "loe[2]=0.2:0.9",
+                997usize,
+            ),
+            (Mode::MonteCarlo { runs: 0, seed: 1 }, "loe[2]=0.5:0.5", 40),
+            (Mode::Grid, "loe[1]=1:0:11", 11 * 23),
+            (Mode::Grid, "fault_scale=-0:1:2", 2 * 9),
+        ] {
+            let record = record(mode, param, n);
+            let grid_n = if param.starts_with("loe[1]") { 11 } else { 2 };
+            let rows: Vec<RunRow> = (0..n)
+                .map(|i| {
+                    let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+                    let rms = |r: u64| match r % 6 {
+                        0 => f64::NAN,
+                        1 => f64::INFINITY,
+                        2 => 0.0,
+                        3 => 0.25,
+                        _ => (r >> 11) as f64 / (1u64 << 53) as f64,
+                    };
+                    RunRow {
+                        x: match mode {
+                            Mode::Grid if grid_n == 2 => [-0.0, 1.0][i * grid_n / n],
+                            Mode::Grid => params::grid_value(1.0, 0.0, 11, i * grid_n / n),
+                            Mode::MonteCarlo { .. } => 0.2 + 0.7 * u,
+                        },
+                        success: next() % 3 == 0,
+                        stable: next() % 4 != 0,
+                        rms_z: rms(next()),
+                        rms_phi: rms(next()),
+                    }
+                })
+                .collect();
+            let mut builder = SummaryBuilder::with_memory_limit(&record, dir.path(), 5).unwrap();
+            for (i, r) in rows.iter().enumerate() {
+                builder.add(i, r.clone()).unwrap();
+            }
+            let (streamed, plotted, every) = builder.finish().unwrap();
+            let buffered = summarize(&record, &rows);
+            assert_eq!(format!("{streamed:?}"), format!("{buffered:?}"), "{param}");
+            assert_eq!(
+                serde_json::to_string_pretty(&streamed).unwrap(),
+                serde_json::to_string_pretty(&buffered).unwrap()
+            );
+            assert_eq!((plotted, every), (rows, 1));
+        }
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn a_large_sweep_plots_every_kth_run() {
+        let dir = tempfile::tempdir().unwrap();
+        let runs = 3 * PLOTTED_RUNS + 1;
+        let record = record(Mode::MonteCarlo { runs, seed: 1 }, "loe[2]=0.2:0.9", runs);
+        let mut builder = SummaryBuilder::new(&record, dir.path()).unwrap();
+        for i in 0..runs {
+            let row = RunRow {
+                x: 0.5,
+                success: true,
+                stable: true,
+                rms_z: i as f64,
+                rms_phi: 0.0,
+            };
+            builder.add(i, row).unwrap();
+        }
+        let (summary, plotted, every) = builder.finish().unwrap();
+        assert_eq!(every, 4);
+        assert_eq!(plotted.len(), runs.div_ceil(4));
+        assert_eq!(summary.runs, runs);
+        // Exact quantiles over every run, not over the plotted ones.
+        assert_eq!(summary.rms_after_z.median, 30_000.0);
+        assert_eq!(summary.rms_after_z.max, (runs - 1) as f64);
     }
 
     #[test]

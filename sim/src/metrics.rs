@@ -1,4 +1,10 @@
 //! The metrics of SPEC §8, computed from a trace (native or FMU co-simulation alike).
+//!
+//! Two implementations of the same figures: [`compute`] over a buffered [`Trace`] (the kept
+//! reference), and [`Accumulator`], which takes the samples one at a time as a run produces them
+//! and holds no sample, so a run's memory does not grow with its duration. They add the same
+//! terms in the same order, so their results are bit-identical (`sim/tests/streamed_metrics.rs`
+//! checks it on every paper scenario × controller).
 
 use ftc::gains::Envelope;
 use octorotor::PlantParams;
@@ -115,7 +121,7 @@ fn max_abs_step(m: f64, v: f64) -> f64 {
 }
 
 /// Running sums of the tracking errors over one set of samples (the whole run, or t ≥ 5.5 s).
-#[derive(Default)]
+#[derive(Debug, Clone, Default)]
 struct ErrorSums {
     n: usize,
     square: [f64; 6],
@@ -334,4 +340,251 @@ pub fn compute(
         envelope: env,
         envelope_ok,
     }
+}
+
+/// The settle time of one estimated channel over a stream, exactly as [`compute`] finds it from
+/// the whole trace: the last sample with |f̂ − f| > 0.1 max|f| (or NaN) decides it, but max|f| is
+/// known only at the end. So this keeps the candidates for "last violation": the samples whose
+/// error is larger than every later error (a strictly decreasing staircase — for any final
+/// tolerance the last violation is the last step above it), dropping those at or below the
+/// tolerance the faults seen so far already imply (max|f| only grows). Its size is the length
+/// of the staircase above that tolerance: a few entries once an estimate has converged, at most
+/// the samples of one strictly decreasing stretch (`retained` reports it).
+#[derive(Debug, Clone, Default)]
+struct SettleTracker {
+    /// (|error|, t of the next sample, None while it is the newest), errors strictly decreasing.
+    staircase: Vec<(f64, Option<f64>)>,
+    /// The newest sample with a NaN error (a violation at any tolerance): t of the next sample.
+    last_nan: Option<Option<f64>>,
+}
+
+impl SettleTracker {
+    /// Sample `t` with |error| `error`, max|f| so far `largest`.
+    fn push(&mut self, t: f64, error: f64, largest: f64) {
+        // The newest entries learn the time of the sample after them.
+        if let Some(last) = self.staircase.last_mut()
+            && last.1.is_none()
+        {
+            last.1 = Some(t);
+        }
+        if let Some(None) = self.last_nan {
+            self.last_nan = Some(Some(t));
+        }
+        if error.is_nan() {
+            self.last_nan = Some(None);
+            return;
+        }
+        while self.staircase.last().is_some_and(|&(e, _)| e <= error) {
+            self.staircase.pop();
+        }
+        // Not a violation at the current tolerance, so at none to come (max|f| only grows;
+        // a NaN max|f| compares false, and then nothing is dropped).
+        if !(error <= 0.1 * largest) {
+            self.staircase.push((error, None));
+        }
+    }
+
+    /// The time the run settled on this channel: the sample after the last violation, the
+    /// first sample's time when nothing violated, None when the last sample violated.
+    fn settled_at(&self, tolerance: f64, first_t: f64) -> Option<f64> {
+        let by_error = self
+            .staircase
+            .iter()
+            .rev()
+            .find(|&&(e, _)| e > tolerance)
+            .map(|&(_, next)| next);
+        // The later of the two violations decides; a later violation has a later next time,
+        // and "no next sample" (None) is the latest of all.
+        let later = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (None, _) | (_, None) => None,
+            (Some(a), Some(b)) => Some(a.max(b)),
+        };
+        match (by_error, self.last_nan) {
+            (None, None) => Some(first_t),
+            (Some(a), None) | (None, Some(a)) => a,
+            (Some(a), Some(b)) => later(a, b),
+        }
+    }
+}
+
+/// The metrics of a run computed as its samples arrive ([`compute`]'s figures, bit for bit,
+/// without holding the samples): `push` every sample in order, then `finish`.
+#[derive(Debug, Clone)]
+pub struct Accumulator {
+    step: f64,
+    omega_max: f64,
+    g: f64,
+    n: usize,
+    first_t: Option<f64>,
+    all: ErrorSums,
+    after: ErrorSums,
+    estimate_square: [f64; 8],
+    largest_fault: [f64; 8],
+    finite: bool,
+    bounded: bool,
+    saturated_samples: usize,
+    effort: f64,
+    variation: f64,
+    max_rotor_speed: f64,
+    previous_u: Option<nalgebra::Vector4<f64>>,
+    rho_bar_last: Option<f64>,
+    env: EnvelopeMaxima,
+    settle: [SettleTracker; 8],
+}
+
+impl Accumulator {
+    /// Metrics of a run with communication step `step` of a plant with `params` (g, Ω_max).
+    pub fn new(step: f64, params: &PlantParams) -> Self {
+        Accumulator {
+            step,
+            omega_max: params.omega_max,
+            g: params.g,
+            n: 0,
+            first_t: None,
+            all: ErrorSums::default(),
+            after: ErrorSums::default(),
+            estimate_square: [0.0; 8],
+            largest_fault: [0.0; 8],
+            finite: true,
+            bounded: true,
+            saturated_samples: 0,
+            effort: 0.0,
+            variation: 0.0,
+            max_rotor_speed: 0.0,
+            previous_u: None,
+            rho_bar_last: None,
+            env: EnvelopeMaxima {
+                angle: 0.0,
+                rate: 0.0,
+                thrust_ratio_min: f64::INFINITY,
+                thrust_ratio_max: f64::NEG_INFINITY,
+            },
+            settle: Default::default(),
+        }
+    }
+
+    /// Samples taken so far.
+    pub fn samples(&self) -> usize {
+        self.n
+    }
+
+    /// Entries the settle-time trackers hold (their only state that is not a fixed size).
+    pub fn retained(&self) -> usize {
+        self.settle.iter().map(|s| s.staircase.len()).sum()
+    }
+
+    /// The next sample of the run. Every term is [`compute`]'s, added in the same order.
+    pub fn push(&mut self, s: &Sample) {
+        self.n += 1;
+        self.first_t.get_or_insert(s.t);
+        self.all.add(s);
+        if s.t >= AFTER_FAULT - 1e-9 {
+            self.after.add(s);
+            for (i, e) in estimate_errors(s).into_iter().enumerate() {
+                self.estimate_square[i] += e * e;
+            }
+        }
+        for (i, f) in true_faults(s).into_iter().enumerate() {
+            self.largest_fault[i] = max_abs_step(self.largest_fault[i], f);
+        }
+        for (i, tracker) in self.settle.iter_mut().enumerate() {
+            tracker.push(s.t, estimate_error(s, i).abs(), self.largest_fault[i]);
+        }
+        let x = &s.plant.x_true;
+        self.finite &= x.iter().chain(s.plant.y.iter()).all(|v| v.is_finite())
+            && s.controller
+                .u
+                .iter()
+                .chain(s.controller.omega_cmd.iter())
+                .all(|v| v.is_finite());
+        self.bounded &= (x[2] - s.reference[2]).abs() < 5.0
+            && x[3].abs() < std::f64::consts::FRAC_PI_2
+            && x[4].abs() < std::f64::consts::FRAC_PI_2;
+        let omega_max = self.omega_max;
+        let saturated = s
+            .controller
+            .omega_cmd
+            .iter()
+            .any(|&w| w <= 1e-9 * omega_max || w >= omega_max * (1.0 - 1e-9));
+        self.saturated_samples += usize::from(saturated);
+        self.effort += s.controller.u.norm_squared();
+        if let Some(p) = self.previous_u {
+            self.variation += (s.controller.u - p).abs().sum();
+        }
+        self.previous_u = Some(s.controller.u);
+        self.max_rotor_speed = s
+            .controller
+            .omega_cmd
+            .iter()
+            .copied()
+            .fold(self.max_rotor_speed, f64::max);
+        let env = &mut self.env;
+        env.angle = [x[3], x[4]].into_iter().fold(env.angle, max_abs_step);
+        env.rate = [x[9], x[10], x[11]]
+            .into_iter()
+            .fold(env.rate, max_abs_step);
+        let thrust_ratio = (s.controller.u[0] + self.g) / self.g;
+        env.thrust_ratio_min = env.thrust_ratio_min.min(thrust_ratio);
+        env.thrust_ratio_max = env.thrust_ratio_max.max(thrust_ratio);
+        self.rho_bar_last = Some(s.controller.rho_bar);
+    }
+
+    /// The metrics of the samples pushed, for a run that ended with `termination`.
+    pub fn finish(
+        &self,
+        termination: &Termination,
+        envelope: &Envelope,
+        fault_time: Option<f64>,
+    ) -> Metrics {
+        let (all, after, h, env) = (&self.all, &self.after, self.step, self.env);
+        let stable = self.finite && self.bounded && *termination == Termination::Completed;
+        let fault_estimate_rms =
+            FaultChannels::from_array(std::array::from_fn(|i| after.rms(self.estimate_square[i])));
+        let settle = std::array::from_fn(|i| {
+            let largest = self.largest_fault[i];
+            let first_t = self.first_t?;
+            if largest == 0.0 {
+                return None;
+            }
+            let settled_at = self.settle[i].settled_at(0.1 * largest, first_t)?;
+            Some((settled_at - fault_time.unwrap_or(0.0)).max(0.0))
+        });
+        let span = (self.n.max(2) - 1) as f64 * h;
+        let envelope_ok = env.angle <= envelope.angle_max
+            && env.rate <= envelope.rate_max
+            && env.thrust_ratio_min >= envelope.thrust_ratio_min
+            && env.thrust_ratio_max <= envelope.thrust_ratio_max;
+        Metrics {
+            stable,
+            rms: axes(|i| all.rms(all.square[i])),
+            rms_after_fault: axes(|i| after.rms(after.square[i])),
+            max_error: axes(|i| all.largest[i]),
+            max_error_after_fault: axes(|i| after.largest[i]),
+            rms_filtered: inner_axes(|i| all.rms(all.filtered_square[i])),
+            rms_filtered_after_fault: inner_axes(|i| after.rms(after.filtered_square[i])),
+            fault_estimate_rms,
+            fault_estimate_settle_time: FaultChannels::from_array(settle),
+            max_rotor_speed: self.max_rotor_speed,
+            saturation_time: self.saturated_samples as f64 * h,
+            effort: self.effort * h,
+            chattering: self.variation / span,
+            rho_bar_final: self.rho_bar_last.unwrap_or(0.0),
+            envelope: env,
+            envelope_ok,
+        }
+    }
+}
+
+/// [`compute`] through the [`Accumulator`]: the streamed figures of a buffered trace.
+pub fn compute_streamed(
+    trace: &Trace,
+    params: &PlantParams,
+    envelope: &Envelope,
+    fault_time: Option<f64>,
+) -> Metrics {
+    let mut acc = Accumulator::new(trace.step, params);
+    for s in &trace.samples {
+        acc.push(s);
+    }
+    acc.finish(&trace.termination, envelope, fault_time)
 }
