@@ -154,6 +154,9 @@ pub fn evaluate_streaming(
             observe(s)
         })
         .with_context(|| format!("{} × {}", spec.scenario, spec.controller))?;
+    if let Some(e) = metrics.error() {
+        anyhow::bail!("{} × {}: {e}", spec.scenario, spec.controller);
+    }
     Ok(Scored {
         metrics: metrics.finish(&termination, &gains.envelope, spec.fault_time),
         termination,

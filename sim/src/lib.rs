@@ -10,6 +10,7 @@ pub mod fmu_names;
 pub mod metrics;
 pub mod scenario;
 pub mod simulate;
+mod staircase;
 pub mod trace;
 
 pub use metrics::{Metrics, compute as compute_metrics};

@@ -11,6 +11,7 @@ use octorotor::PlantParams;
 use serde::Serialize;
 
 use crate::scenario::AFTER_FAULT;
+use crate::staircase::SpillStack;
 use crate::trace::{Sample, Termination, Trace};
 
 /// One value per tracked axis.
@@ -347,13 +348,13 @@ pub fn compute(
 /// known only at the end. So this keeps the candidates for "last violation": the samples whose
 /// error is larger than every later error (a strictly decreasing staircase — for any final
 /// tolerance the last violation is the last step above it), dropping those at or below the
-/// tolerance the faults seen so far already imply (max|f| only grows). Its size is the length
-/// of the staircase above that tolerance: a few entries once an estimate has converged, at most
-/// the samples of one strictly decreasing stretch (`retained` reports it).
+/// tolerance the faults seen so far already imply (max|f| only grows). On a channel without a
+/// fault the staircase grows while the estimate error keeps decreasing (thousands of entries in
+/// a 25 s run), so it lives in a [`SpillStack`]: 64 kB in memory, the rest in a temporary file.
 #[derive(Debug, Clone, Default)]
 struct SettleTracker {
-    /// (|error|, t of the next sample, None while it is the newest), errors strictly decreasing.
-    staircase: Vec<(f64, Option<f64>)>,
+    /// (|error|, t of the next sample — NaN while it is the newest), errors strictly decreasing.
+    staircase: SpillStack,
     /// The newest sample with a NaN error (a violation at any tolerance): t of the next sample.
     last_nan: Option<Option<f64>>,
 }
@@ -363,9 +364,9 @@ impl SettleTracker {
     fn push(&mut self, t: f64, error: f64, largest: f64) {
         // The newest entries learn the time of the sample after them.
         if let Some(last) = self.staircase.last_mut()
-            && last.1.is_none()
+            && last.1.is_nan()
         {
-            last.1 = Some(t);
+            last.1 = t;
         }
         if let Some(None) = self.last_nan {
             self.last_nan = Some(Some(t));
@@ -374,13 +375,13 @@ impl SettleTracker {
             self.last_nan = Some(None);
             return;
         }
-        while self.staircase.last().is_some_and(|&(e, _)| e <= error) {
+        while self.staircase.last().is_some_and(|(e, _)| e <= error) {
             self.staircase.pop();
         }
         // Not a violation at the current tolerance, so at none to come (max|f| only grows;
         // a NaN max|f| compares false, and then nothing is dropped).
         if !(error <= 0.1 * largest) {
-            self.staircase.push((error, None));
+            self.staircase.push((error, f64::NAN));
         }
     }
 
@@ -389,10 +390,8 @@ impl SettleTracker {
     fn settled_at(&self, tolerance: f64, first_t: f64) -> Option<f64> {
         let by_error = self
             .staircase
-            .iter()
-            .rev()
-            .find(|&&(e, _)| e > tolerance)
-            .map(|&(_, next)| next);
+            .find_from_top(|&(e, _)| e > tolerance)
+            .map(|(_, next)| (!next.is_nan()).then_some(next));
         // The later of the two violations decides; a later violation has a later next time,
         // and "no next sample" (None) is the latest of all.
         let later = |a: Option<f64>, b: Option<f64>| match (a, b) {
@@ -468,9 +467,18 @@ impl Accumulator {
         self.n
     }
 
-    /// Entries the settle-time trackers hold (their only state that is not a fixed size).
-    pub fn retained(&self) -> usize {
-        self.settle.iter().map(|s| s.staircase.len()).sum()
+    /// Entries the settle-time trackers hold (their only state that is not of a fixed size),
+    /// and how many of them are in memory (the rest are in their temporary files).
+    pub fn retained(&self) -> (usize, usize) {
+        self.settle.iter().fold((0, 0), |(all, memory), s| {
+            (all + s.staircase.len(), memory + s.staircase.in_memory())
+        })
+    }
+
+    /// The first I/O error of the settle-time trackers' temporary files: the settle times are
+    /// then not to be trusted.
+    pub fn error(&self) -> Option<&str> {
+        self.settle.iter().find_map(|s| s.staircase.error())
     }
 
     /// The next sample of the run. Every term is [`compute`]'s, added in the same order.

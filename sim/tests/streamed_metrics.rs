@@ -79,7 +79,7 @@ fn streamed_settle_times_match_on_adversarial_estimates_and_faults() {
     };
     let base = simulate(&config).unwrap();
     let mut rng = Mix(7);
-    let mut nan_cases = 0;
+    let mut nan_cases = 0usize;
     for case in 0..200 {
         let mut trace = base.clone();
         let n = trace.samples.len();
@@ -103,7 +103,10 @@ fn streamed_settle_times_match_on_adversarial_estimates_and_faults() {
                 let error = match (case / 5 + i) % 4 {
                     0 => amplitude * 3.0 * decay.powi(-(k as i32)),
                     1 => amplitude * rng.unit() * 0.3,
-                    2 if rng.unit() < 0.01 => f64::NAN,
+                    2 if rng.unit() < 0.01 => {
+                        nan_cases += 1;
+                        f64::NAN
+                    }
                     2 => amplitude * 0.2 * (1.0 - k as f64 / n as f64),
                     _ => amplitude * 0.05,
                 };
@@ -114,16 +117,15 @@ fn streamed_settle_times_match_on_adversarial_estimates_and_faults() {
             }
         }
         let (buffered, streamed) = both(&trace, &config);
-        nan_cases += usize::from(bits(&buffered).contains("NaN"));
         assert_eq!(bits(&streamed), bits(&buffered), "case {case}");
     }
     assert!(nan_cases > 0, "no case had a NaN estimate");
 }
 
-/// What the accumulator holds does not grow with the run: the settle-time staircase of a paper
-/// run stays small (it is the only state that is not of a fixed size).
+/// What the accumulator holds in memory does not grow with the run: the settle-time staircase,
+/// its only state that is not of a fixed size, spills past 4 096 entries per channel.
 #[test]
-fn the_accumulator_holds_a_bounded_staircase_on_a_paper_run() {
+fn the_accumulator_keeps_a_bounded_staircase_in_memory_on_a_paper_run() {
     let config = SimConfig::new(
         Scenario::ActuatorSensor,
         ControllerKind::Proposed,
@@ -131,13 +133,19 @@ fn the_accumulator_holds_a_bounded_staircase_on_a_paper_run() {
     );
     let trace = simulate(&config).unwrap();
     let mut acc = sim::metrics::Accumulator::new(trace.step, &config.params);
-    let mut largest = 0;
+    let (mut largest, mut in_memory) = (0, 0);
     for s in &trace.samples {
         acc.push(s);
-        largest = largest.max(acc.retained());
+        let (all, memory) = acc.retained();
+        largest = largest.max(all);
+        in_memory = in_memory.max(memory);
     }
     assert_eq!(acc.samples(), trace.samples.len());
-    // Measured: 0 entries at the end and at most a few hundred on the way (the estimate's
-    // decay before the fault onset); a trace-sized staircase would be 8 × 25 000.
-    assert!(largest < 5_000, "the staircase reached {largest} entries");
+    // Measured: 23 564 entries at the end (the channels without a fault, whose estimate errors
+    // keep decreasing), so the spill is exercised here; at most 4 096 per channel in memory.
+    let (all, memory) = acc.retained();
+    assert!(largest > 20_000, "the staircase reached only {largest} entries");
+    assert!(all > memory, "nothing was spilled ({all} entries, {memory} in memory)");
+    assert!(in_memory <= 8 * 4096, "{in_memory} entries in memory");
+    assert!(acc.error().is_none());
 }
