@@ -357,22 +357,29 @@ struct SettleTracker {
     staircase: SpillStack,
     /// The newest sample with a NaN error (a violation at any tolerance): t of the next sample.
     last_nan: Option<Option<f64>>,
+    /// The previous sample left an entry waiting for the time of the next one.
+    waiting: bool,
 }
 
 impl SettleTracker {
     /// Sample `t` with |error| `error`, max|f| so far `largest`.
+    #[inline]
     fn push(&mut self, t: f64, error: f64, largest: f64) {
         // The newest entries learn the time of the sample after them.
-        if let Some(last) = self.staircase.last_mut()
-            && last.1.is_nan()
-        {
-            last.1 = t;
-        }
-        if let Some(None) = self.last_nan {
-            self.last_nan = Some(Some(t));
+        if self.waiting {
+            self.waiting = false;
+            if let Some(last) = self.staircase.last_mut()
+                && last.1.is_nan()
+            {
+                last.1 = t;
+            }
+            if let Some(None) = self.last_nan {
+                self.last_nan = Some(Some(t));
+            }
         }
         if error.is_nan() {
             self.last_nan = Some(None);
+            self.waiting = true;
             return;
         }
         while self.staircase.last().is_some_and(|(e, _)| e <= error) {
@@ -382,6 +389,7 @@ impl SettleTracker {
         // a NaN max|f| compares false, and then nothing is dropped).
         if !(error <= 0.1 * largest) {
             self.staircase.push((error, f64::NAN));
+            self.waiting = true;
         }
     }
 
@@ -486,9 +494,10 @@ impl Accumulator {
         self.n += 1;
         self.first_t.get_or_insert(s.t);
         self.all.add(s);
+        let estimates = estimate_errors(s);
         if s.t >= AFTER_FAULT - 1e-9 {
             self.after.add(s);
-            for (i, e) in estimate_errors(s).into_iter().enumerate() {
+            for (i, e) in estimates.into_iter().enumerate() {
                 self.estimate_square[i] += e * e;
             }
         }
@@ -496,7 +505,7 @@ impl Accumulator {
             self.largest_fault[i] = max_abs_step(self.largest_fault[i], f);
         }
         for (i, tracker) in self.settle.iter_mut().enumerate() {
-            tracker.push(s.t, estimate_error(s, i).abs(), self.largest_fault[i]);
+            tracker.push(s.t, estimates[i].abs(), self.largest_fault[i]);
         }
         let x = &s.plant.x_true;
         self.finite &= x.iter().chain(s.plant.y.iter()).all(|v| v.is_finite())

@@ -66,12 +66,18 @@ impl SpillStack {
         self.failed.as_deref()
     }
 
+    #[inline]
     pub(crate) fn push(&mut self, entry: (f64, f64)) {
         self.top.push(entry);
         if self.top.len() >= CAP && self.failed.is_none() {
-            if let Err(e) = self.spill(CAP / 2) {
-                self.failed = Some(format!("the settle-time staircase's temporary file: {e}"));
-            }
+            self.spill_half();
+        }
+    }
+
+    #[cold]
+    fn spill_half(&mut self) {
+        if let Err(e) = self.spill(CAP / 2) {
+            self.failed = Some(format!("the settle-time staircase's temporary file: {e}"));
         }
     }
 
@@ -99,32 +105,42 @@ impl SpillStack {
         Ok(decode(&bytes))
     }
 
-    /// Brings entries back from the file when the memory part is empty.
+    /// Brings entries back from the file when the memory part is empty (the per-sample path
+    /// is this one test, inlined).
+    #[inline]
     fn refill(&mut self) {
         if self.top.is_empty() && self.spilled > 0 {
-            match self.bottom(CAP / 2) {
-                Ok(entries) => {
-                    self.spilled -= entries.len();
-                    self.top = entries;
-                }
-                Err(e) => {
-                    self.failed = Some(format!("the settle-time staircase's temporary file: {e}"));
-                    self.spilled = 0;
-                }
+            self.refill_from_file();
+        }
+    }
+
+    #[cold]
+    fn refill_from_file(&mut self) {
+        match self.bottom(CAP / 2) {
+            Ok(entries) => {
+                self.spilled -= entries.len();
+                self.top = entries;
+            }
+            Err(e) => {
+                self.failed = Some(format!("the settle-time staircase's temporary file: {e}"));
+                self.spilled = 0;
             }
         }
     }
 
+    #[inline]
     pub(crate) fn last(&mut self) -> Option<(f64, f64)> {
         self.refill();
         self.top.last().copied()
     }
 
+    #[inline]
     pub(crate) fn last_mut(&mut self) -> Option<&mut (f64, f64)> {
         self.refill();
         self.top.last_mut()
     }
 
+    #[inline]
     pub(crate) fn pop(&mut self) -> Option<(f64, f64)> {
         self.refill();
         self.top.pop()

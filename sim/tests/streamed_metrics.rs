@@ -144,8 +144,14 @@ fn the_accumulator_keeps_a_bounded_staircase_in_memory_on_a_paper_run() {
     // Measured: 23 564 entries at the end (the channels without a fault, whose estimate errors
     // keep decreasing), so the spill is exercised here; at most 4 096 per channel in memory.
     let (all, memory) = acc.retained();
-    assert!(largest > 20_000, "the staircase reached only {largest} entries");
-    assert!(all > memory, "nothing was spilled ({all} entries, {memory} in memory)");
+    assert!(
+        largest > 20_000,
+        "the staircase reached only {largest} entries"
+    );
+    assert!(
+        all > memory,
+        "nothing was spilled ({all} entries, {memory} in memory)"
+    );
     assert!(in_memory <= 8 * 4096, "{in_memory} entries in memory");
     assert!(acc.error().is_none());
 }
