@@ -11,6 +11,8 @@ use std::process::{Command, Stdio};
 const BOUND_KB: i64 = 50 * 1024;
 
 #[test]
+// The child is reaped by `wait4` (for its own rusage), not by `Child::wait`.
+#[allow(clippy::zombie_processes)]
 fn an_hour_long_run_without_trace_stays_under_50_mb() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("hour");

@@ -387,7 +387,8 @@ impl SettleTracker {
         }
         // Not a violation at the current tolerance, so at none to come (max|f| only grows;
         // a NaN max|f| compares false, and then nothing is dropped).
-        if !(error <= 0.1 * largest) {
+        let implied = 0.1 * largest;
+        if implied.is_nan() || error > implied {
             self.staircase.push((error, f64::NAN));
             self.waiting = true;
         }
