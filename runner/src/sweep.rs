@@ -1222,7 +1222,9 @@ mod tests {
                 serde_json::to_string_pretty(&streamed).unwrap(),
                 serde_json::to_string_pretty(&buffered).unwrap()
             );
-            assert_eq!((plotted, every), (rows, 1));
+            // Every row is plotted (`{:?}`: the NaN RMS values compare as text).
+            assert_eq!(every, 1);
+            assert_eq!(format!("{plotted:?}"), format!("{rows:?}"));
         }
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }

@@ -88,11 +88,11 @@ fn a_grid_sweep_streams_the_rows_and_the_summary_of_the_buffered_pipeline() {
     check_against_the_buffered_pipeline(
         &[
             "--param",
-            "fault_scale=1.5:0.5:3",
+            "fault_scale=0.5:1.5:3",
             "--param",
             "ftc.eta_s=0.1:0.3:2",
         ],
-        &["fault_scale=1.5:0.5:3", "ftc.eta_s=0.1:0.3:2"],
+        &["fault_scale=0.5:1.5:3", "ftc.eta_s=0.1:0.3:2"],
         Mode::Grid,
     );
 }
