@@ -47,6 +47,10 @@ pub const fn block<const N: usize>(
         out[i].name = names[i];
         out[i].vr = first_vr + i as u32;
         out[i].description = descriptions[i];
+        out[i].block = Some(crate::table::BlockPos {
+            index: i as u32,
+            len: N as u32,
+        });
         i += 1;
     }
     out

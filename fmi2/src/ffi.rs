@@ -7,7 +7,7 @@
 
 use crate::guid;
 use crate::instance::{
-    CallResult, Fail, FmuStateBox, Instance, MachineState, STATE_TAG, is_ours, mask,
+    CallResult, Fail, FmuStateBox, Instance, MachineState, STATE_TAG, Version, is_ours, mask,
 };
 use crate::logging::{Category, Log};
 use crate::model::{CoSimModel, InstantiationInfo};
@@ -40,10 +40,27 @@ unsafe fn call<M: CoSimModel>(
     allowed: u16,
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> fmi2Status {
+    unsafe { call_in::<M>(c, Version::Fmi2, fname, allowed, body) }
+}
+
+/// [`call`] for an instance created through the API of `version`: the frame both the FMI 2.0
+/// and the FMI 3.0 exports run in (panic boundary, header check, state mask, call trace,
+/// error report). The status is FMI 2.0's enum; fmi3Status has the same values 0..=4.
+///
+/// # Safety
+/// As [`call`].
+#[doc(hidden)]
+pub unsafe fn call_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+    allowed: u16,
+    body: impl FnOnce(&mut Instance<M>) -> CallResult,
+) -> fmi2Status {
     let p = c as *mut Instance<M>;
     let r = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: per the function contract; only the header is read before the check.
-        if !unsafe { is_ours(p) } {
+        if !unsafe { is_ours(p, version) } {
             return fmi2Status::Error;
         }
         // SAFETY: a live instance of this binary, so of `M`.
@@ -54,7 +71,7 @@ unsafe fn call<M: CoSimModel>(
                 Category::StatusError,
                 format_args!(
                     "{fname}: Illegal call sequence (the instance is in state {})",
-                    inst.state.name()
+                    inst.state_name()
                 ),
             );
             return fmi2Status::Error;
@@ -75,7 +92,7 @@ unsafe fn call<M: CoSimModel>(
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 // SAFETY: as above; the instance's fields are all valid even after a panic
                 // (no invariant spans a panic point except the model's own data).
-                if unsafe { is_ours(p) }
+                if unsafe { is_ours(p, version) }
                     && let Some(inst) = unsafe { p.as_mut() }
                 {
                     inst.state = MachineState::Fatal;
@@ -130,12 +147,18 @@ fn report<M: CoSimModel>(inst: &mut Instance<M>, fname: &str, f: Fail) -> fmi2St
     }
 }
 
-fn arg<T>(msg: &str) -> Result<T, Fail> {
+/// An argument error (`Err(Fail::Arg)`).
+#[doc(hidden)]
+pub fn arg<T>(msg: &str) -> Result<T, Fail> {
     Err(Fail::Arg(msg.to_owned()))
 }
 
 /// `(vr, nvr)` → slice; NULL is accepted only with `nvr == 0`.
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fail> {
+///
+/// # Safety
+/// `p` must be NULL or point to `n` elements (the FMI contract).
+#[doc(hidden)]
+pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fail> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -146,7 +169,12 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fai
     Ok(unsafe { core::slice::from_raw_parts(p, n) })
 }
 
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fail> {
+/// [`slice`], writable.
+///
+/// # Safety
+/// As [`slice`].
+#[doc(hidden)]
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fail> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -157,7 +185,12 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T
     Ok(unsafe { core::slice::from_raw_parts_mut(p, n) })
 }
 
-unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, String> {
+/// A host string as `&str` (NULL and non-UTF-8 are errors naming `what`).
+///
+/// # Safety
+/// `p` must be NULL or a NUL-terminated string.
+#[doc(hidden)]
+pub unsafe fn c_str<'a>(p: fmi2String, what: &str) -> Result<&'a str, String> {
     if p.is_null() {
         return Err(format!("{what} is NULL"));
     }
@@ -239,14 +272,7 @@ pub unsafe fn instantiate<M: CoSimModel>(
             name.as_deref().unwrap_or("?"),
             logging_on != fmi2False,
         );
-        let mut fail = |msg: String| -> fmi2Component {
-            log.log(
-                fmi2Status::Error,
-                Category::StatusError,
-                format_args!("fmi2Instantiate: {msg}"),
-            );
-            core::ptr::null_mut()
-        };
+        let mut fail = |msg: String| instantiate_failed(&mut log, "fmi2Instantiate", &msg);
         let name = match name {
             Ok(n) if !n.is_empty() => n,
             Ok(_) => return fail("instanceName is empty".into()),
@@ -258,20 +284,6 @@ pub unsafe fn instantiate<M: CoSimModel>(
                 fmu_type.0
             ));
         }
-        if let Err(e) = table::validate(M::VARIABLES) {
-            return fail(e.to_string());
-        }
-        let g16 = guid::guid_bytes(&M::INFO, M::VARIABLES);
-        let ours = guid::format_guid(&g16);
-        match unsafe { c_str(fmu_guid, "fmuGUID") } {
-            Ok(g) if g == ours => {}
-            Ok(g) => {
-                return fail(format!(
-                    "fmuGUID \"{g}\" does not match this binary's GUID \"{ours}\" (modelDescription.xml and binary differ)"
-                ));
-            }
-            Err(e) => return fail(e),
-        }
         let location = unsafe { c_str(resource_location, "fmuResourceLocation") }
             .ok()
             .map(str::to_owned);
@@ -281,39 +293,104 @@ pub unsafe fn instantiate<M: CoSimModel>(
             resource_location: location,
             visible: visible != fmi2False,
         };
-        let model = match M::new(&info) {
-            Ok(m) => m,
-            Err(e) => return fail(format!("the model could not be created: {e}")),
-        };
-        if log.enabled(Category::Calls) {
-            log.log(
-                fmi2Status::OK,
-                Category::Calls,
-                format_args!("fmi2Instantiate: GUID {ours}"),
-            );
-        }
-        Box::into_raw(Box::new(Instance::new(model, log, info, g16))) as fmi2Component
+        let guid = unsafe { c_str(fmu_guid, "fmuGUID") };
+        create_instance::<M>(Version::Fmi2, log, "fmi2Instantiate", "fmuGUID", guid, info)
     }));
     r.unwrap_or(core::ptr::null_mut())
+}
+
+/// Log why an instantiation failed; the NULL instance to return.
+#[doc(hidden)]
+pub fn instantiate_failed(log: &mut Log, fname: &str, msg: &str) -> *mut core::ffi::c_void {
+    log.log(
+        fmi2Status::Error,
+        Category::StatusError,
+        format_args!("{fname}: {msg}"),
+    );
+    core::ptr::null_mut()
+}
+
+/// The part of instantiation both standards share, after their own argument checks: the
+/// table, the GUID / instantiation token (`token`, named `token_name` in messages), the model,
+/// the instance. NULL (logged) on any failure. Runs inside the caller's `catch_unwind`.
+#[doc(hidden)]
+pub fn create_instance<M: CoSimModel>(
+    version: Version,
+    mut log: Log,
+    fname: &str,
+    token_name: &str,
+    token: Result<&str, String>,
+    info: InstantiationInfo,
+) -> *mut core::ffi::c_void {
+    if let Err(e) = table::validate(M::VARIABLES) {
+        return instantiate_failed(&mut log, fname, &e.to_string());
+    }
+    let g16 = guid::guid_bytes(&M::INFO, M::VARIABLES);
+    let ours = guid::format_guid(&g16);
+    match token {
+        Ok(g) if g == ours => {}
+        Ok(g) => {
+            return instantiate_failed(
+                &mut log,
+                fname,
+                &format!(
+                    "{token_name} \"{g}\" does not match this binary's {what} \"{ours}\" (modelDescription.xml and binary differ)",
+                    what = match version {
+                        Version::Fmi2 => "GUID",
+                        Version::Fmi3 => "instantiationToken",
+                    }
+                ),
+            );
+        }
+        Err(e) => return instantiate_failed(&mut log, fname, &e),
+    }
+    let model = match M::new(&info) {
+        Ok(m) => m,
+        Err(e) => {
+            return instantiate_failed(
+                &mut log,
+                fname,
+                &format!("the model could not be created: {e}"),
+            );
+        }
+    };
+    if log.enabled(Category::Calls) {
+        log.log(
+            fmi2Status::OK,
+            Category::Calls,
+            format_args!("{fname}: {token_name} {ours}"),
+        );
+    }
+    Box::into_raw(Box::new(Instance::new(model, log, info, g16, version))) as *mut _
 }
 
 /// # Safety
 /// `c` must be NULL or a live instance of `M`.
 pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
+    unsafe { free_instance_in::<M>(c, Version::Fmi2, "fmi2FreeInstance") }
+}
+
+/// [`free_instance`] for an instance of `version`.
+///
+/// # Safety
+/// As [`free_instance`].
+#[doc(hidden)]
+pub unsafe fn free_instance_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &str,
+) {
     let p = c as *mut Instance<M>;
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: per contract; only the header is read before the check.
-        if !unsafe { is_ours(p) } {
+        if !unsafe { is_ours(p, version) } {
             return;
         }
         // SAFETY: a live instance of this binary.
         let inst = unsafe { &mut *p };
         if inst.log.enabled(Category::Calls) {
-            inst.log.log(
-                fmi2Status::OK,
-                Category::Calls,
-                format_args!("fmi2FreeInstance"),
-            );
+            inst.log
+                .log(fmi2Status::OK, Category::Calls, format_args!("{fname}"));
         }
         inst.release();
         // SAFETY: created by Box::into_raw in instantiate. `release` clears the magic, but a
@@ -334,7 +411,32 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetDebugLogging", mask::NOT_FATAL, |i| {
+        set_debug_logging_in::<M>(
+            c,
+            Version::Fmi2,
+            "fmi2SetDebugLogging",
+            logging_on,
+            n,
+            categories,
+        )
+    }
+}
+
+/// [`set_debug_logging`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn set_debug_logging_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+    logging_on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    unsafe {
+        call_in::<M>(c, version, fname, mask::NOT_FATAL, |i| {
             let cats = slice(categories, n, "categories")?;
             let mut names = Vec::with_capacity(n);
             for &p in cats {
@@ -379,8 +481,21 @@ pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2
 /// # Safety
 /// FMI 2.0 pointer contract.
 pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
+    unsafe { exit_initialization_mode_in::<M>(c, Version::Fmi2, "fmi2ExitInitializationMode") }
+}
+
+/// [`exit_initialization_mode`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn exit_initialization_mode_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2ExitInitializationMode", mask::INIT, |i| {
+        call_in::<M>(c, version, fname, mask::INIT, |i| {
             i.exit_initialization_mode()
         })
     }
@@ -389,13 +504,39 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
 /// # Safety
 /// FMI 2.0 pointer contract.
 pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2Terminate", mask::TERMINATE, |i| i.terminate()) }
+    unsafe { terminate_in::<M>(c, Version::Fmi2, "fmi2Terminate") }
+}
+
+/// [`terminate`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn terminate_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+) -> fmi2Status {
+    unsafe { call_in::<M>(c, version, fname, mask::TERMINATE, |i| i.terminate()) }
 }
 
 /// # Safety
 /// FMI 2.0 pointer contract.
 pub unsafe fn reset<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2Reset", mask::NOT_FATAL, |i| i.reset()) }
+    unsafe { reset_in::<M>(c, Version::Fmi2, "fmi2Reset") }
+}
+
+/// [`reset`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn reset_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+) -> fmi2Status {
+    unsafe { call_in::<M>(c, version, fname, mask::NOT_FATAL, |i| i.reset()) }
 }
 
 macro_rules! getter {
@@ -478,8 +619,22 @@ pub unsafe fn get_fmu_state<M: CoSimModel>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    unsafe { get_fmu_state_in::<M>(c, Version::Fmi2, "fmi2GetFMUstate", state) }
+}
+
+/// [`get_fmu_state`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn get_fmu_state_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetFMUstate", mask::GET_FMU_STATE, |i| {
+        call_in::<M>(c, version, fname, mask::GET_FMU_STATE, |i| {
             if state.is_null() {
                 return arg("FMUstate (the pointer to the state) is NULL");
             }
@@ -503,8 +658,22 @@ pub unsafe fn get_fmu_state<M: CoSimModel>(
 /// # Safety
 /// FMI 2.0 pointer contract.
 pub unsafe fn set_fmu_state<M: CoSimModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    unsafe { set_fmu_state_in::<M>(c, Version::Fmi2, "fmi2SetFMUstate", state) }
+}
+
+/// [`set_fmu_state`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn set_fmu_state_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+    state: fmi2FMUstate,
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetFMUstate", mask::NOT_FATAL, |i| {
+        call_in::<M>(c, version, fname, mask::NOT_FATAL, |i| {
             let b = i.checked_state(state)?;
             let bytes = core::mem::take(&mut (*b).bytes);
             let r = i.restore(&bytes);
@@ -520,8 +689,22 @@ pub unsafe fn free_fmu_state<M: CoSimModel>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    unsafe { free_fmu_state_in::<M>(c, Version::Fmi2, "fmi2FreeFMUstate", state) }
+}
+
+/// [`free_fmu_state`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn free_fmu_state_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2FreeFMUstate", mask::NOT_FATAL, |i| {
+        call_in::<M>(c, version, fname, mask::NOT_FATAL, |i| {
             if state.is_null() {
                 return arg("FMUstate (the pointer to the state) is NULL");
             }
@@ -543,7 +726,30 @@ pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
     size: *mut usize,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SerializedFMUstateSize", mask::NOT_FATAL, |i| {
+        serialized_fmu_state_size_in::<M>(
+            c,
+            Version::Fmi2,
+            "fmi2SerializedFMUstateSize",
+            state,
+            size,
+        )
+    }
+}
+
+/// [`serialized_fmu_state_size`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn serialized_fmu_state_size_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    unsafe {
+        call_in::<M>(c, version, fname, mask::NOT_FATAL, |i| {
             let b = i.checked_state(state)?;
             if size.is_null() {
                 return arg("size is NULL");
@@ -563,7 +769,32 @@ pub unsafe fn serialize_fmu_state<M: CoSimModel>(
     size: usize,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SerializeFMUstate", mask::NOT_FATAL, |i| {
+        serialize_fmu_state_in::<M>(
+            c,
+            Version::Fmi2,
+            "fmi2SerializeFMUstate",
+            state,
+            buf as *mut u8,
+            size,
+        )
+    }
+}
+
+/// [`serialize_fmu_state`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn serialize_fmu_state_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+    state: fmi2FMUstate,
+    buf: *mut u8,
+    size: usize,
+) -> fmi2Status {
+    unsafe {
+        call_in::<M>(c, version, fname, mask::NOT_FATAL, |i| {
             let b = i.checked_state(state)?;
             let bytes = &(*b).bytes;
             if size < bytes.len() {
@@ -572,7 +803,7 @@ pub unsafe fn serialize_fmu_state<M: CoSimModel>(
                     bytes.len()
                 )));
             }
-            let out = slice_mut(buf as *mut u8, bytes.len(), "serializedState")?;
+            let out = slice_mut(buf, bytes.len(), "serializedState")?;
             out.copy_from_slice(bytes);
             Ok(fmi2Status::OK)
         })
@@ -588,11 +819,36 @@ pub unsafe fn de_serialize_fmu_state<M: CoSimModel>(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2DeSerializeFMUstate", mask::NOT_FATAL, |i| {
+        de_serialize_fmu_state_in::<M>(
+            c,
+            Version::Fmi2,
+            "fmi2DeSerializeFMUstate",
+            buf as *const u8,
+            size,
+            state,
+        )
+    }
+}
+
+/// [`de_serialize_fmu_state`] for an instance of `version`, reported as `fname` (shared with `fmi3`).
+///
+/// # Safety
+/// The pointer contract of the standard.
+#[doc(hidden)]
+pub unsafe fn de_serialize_fmu_state_in<M: CoSimModel>(
+    c: *mut core::ffi::c_void,
+    version: Version,
+    fname: &'static str,
+    buf: *const u8,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    unsafe {
+        call_in::<M>(c, version, fname, mask::NOT_FATAL, |i| {
             if state.is_null() {
                 return arg("FMUstate (the pointer to the state) is NULL");
             }
-            let bytes = slice(buf as *const u8, size, "serializedState")?;
+            let bytes = slice(buf, size, "serializedState")?;
             i.check_bytes(bytes)?;
             let existing = *state;
             if existing.is_null() {
@@ -838,8 +1094,22 @@ pub fn text<M: CoSimModel>(kind: i32) -> Result<String, String> {
 /// # Safety
 /// `buf` must be NULL or point to `size` writable bytes.
 pub unsafe fn get_text<M: CoSimModel>(kind: i32, buf: *mut c_char, size: usize) -> usize {
+    unsafe { get_text_with(|k| text::<M>(k), kind, buf, size) }
+}
+
+/// [`get_text`] for another set of texts (the FMI 3.0 layer's `fmi3rs_get_text`).
+///
+/// # Safety
+/// As [`get_text`].
+#[doc(hidden)]
+pub unsafe fn get_text_with(
+    text: impl FnOnce(i32) -> Result<String, String>,
+    kind: i32,
+    buf: *mut c_char,
+    size: usize,
+) -> usize {
     catch_unwind(AssertUnwindSafe(|| {
-        let Ok(t) = text::<M>(kind) else { return 0 };
+        let Ok(t) = text(kind) else { return 0 };
         let need = t.len() + 1;
         if !buf.is_null() && size >= need {
             // SAFETY: caller guarantees `size` bytes at `buf`.

@@ -22,7 +22,43 @@ pub enum MachineState {
     Fatal = 7,
 }
 
+/// The standard an instance was created through (`fmi2Instantiate` or
+/// `fmi3InstantiateCoSimulation`). One `Instance` type serves both: the state machine, the
+/// variable rules, the FMUstate and the logging are the same code; the version changes the
+/// instance's magic word (an FMI 3.0 instance passed to an fmi2 function is refused like a
+/// foreign one) and the names of the states in messages.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+impl Version {
+    const fn magic(self) -> u64 {
+        match self {
+            Version::Fmi2 => u64::from_le_bytes(*b"FMI2INST"),
+            Version::Fmi3 => u64::from_le_bytes(*b"FMI3INST"),
+        }
+    }
+}
+
 impl MachineState {
+    /// The state's name in the standard of `v` (FMI 3.0 calls stepComplete *Step Mode*;
+    /// stepFailed is Step Mode after an fmi3Discard, from which only a restore, reset or
+    /// terminate leads on).
+    pub const fn name_in(self, v: Version) -> &'static str {
+        match (v, self) {
+            (Version::Fmi3, MachineState::Instantiated) => "Instantiated",
+            (Version::Fmi3, MachineState::InitializationMode) => "Initialization Mode",
+            (Version::Fmi3, MachineState::StepComplete) => "Step Mode",
+            (Version::Fmi3, MachineState::StepFailed) => "Step Mode after fmi3Discard",
+            (Version::Fmi3, MachineState::Terminated) => "Terminated",
+            (Version::Fmi3, MachineState::Error) => "error",
+            (Version::Fmi3, MachineState::Fatal) => "fatal",
+            (Version::Fmi2, s) => s.name(),
+        }
+    }
+
     pub const fn name(self) -> &'static str {
         match self {
             MachineState::Instantiated => "instantiated",
@@ -111,7 +147,6 @@ impl From<ModelError> for Fail {
 
 pub type CallResult = Result<fmi2Status, Fail>;
 
-const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"FMI2INST");
 pub(crate) const STATE_TAG: u64 = u64::from_le_bytes(*b"FMI2SBOX");
 
 /// The object behind an `fmi2FMUstate` pointer: the serialized state itself.
@@ -138,23 +173,24 @@ pub(crate) struct InstanceHeader {
 }
 
 impl InstanceHeader {
-    fn ours() -> Self {
+    fn ours(v: Version) -> Self {
         InstanceHeader {
-            magic: INSTANCE_MAGIC,
+            magic: v.magic(),
             library: &LIBRARY as *const u8 as usize,
         }
     }
 }
 
-/// Is `p` a live instance made by this binary? Reads the 16-byte header only.
+/// Is `p` a live instance made by this binary through the API of `v`? Reads the 16-byte
+/// header only.
 ///
 /// # Safety
 /// `p` must be NULL or point to at least 16 readable bytes (a component returned by an FMU
 /// built with this layer, live). A freed or garbage pointer is undefined behaviour in the master.
-pub(crate) unsafe fn is_ours<M: CoSimModel>(p: *const Instance<M>) -> bool {
+pub(crate) unsafe fn is_ours<M: CoSimModel>(p: *const Instance<M>, v: Version) -> bool {
     // SAFETY: per the contract; an unaligned read, as `p` comes from the host.
     !p.is_null()
-        && unsafe { (p as *const InstanceHeader).read_unaligned() } == InstanceHeader::ours()
+        && unsafe { (p as *const InstanceHeader).read_unaligned() } == InstanceHeader::ours(v)
 }
 
 /// One FMU instance. Owns the model, its logger, the per-variable string buffers returned by
@@ -181,6 +217,12 @@ pub struct Instance<M: CoSimModel> {
     states: Vec<*mut FmuStateBox>,
     /// Table positions by value reference (O(1) lookups in the per-step calls).
     index: &'static table::VrIndex,
+    /// The standard this instance was created through.
+    version: Version,
+    /// Scratch space of the FMI 3.0 layer: an array reference expanded into its elements'
+    /// table value references (kept, so a per-step call allocates only the first time).
+    #[doc(hidden)]
+    pub scratch: Vec<u32>,
 }
 
 // SAFETY: every raw pointer in `Instance` is to memory it owns exclusively (FMUstate boxes);
@@ -226,13 +268,21 @@ fn var_error<M: CoSimModel>(found: Option<usize>, vr: u32, ty: VarType) -> Fail 
 /// May `v` be set with fmi2SetXXX in state `st`? (FMI 2.0 §2.2.7 and the §4.2.4 table, with
 /// inputs also accepted in *instantiated*, as fmpy and FMI 3.0 do.)
 pub fn settable(v: &Variable, st: MachineState) -> Result<(), String> {
+    settable_in(v, st, Version::Fmi2)
+}
+
+/// [`settable`], with the state named as in the standard `version`. The rules are the same in
+/// FMI 3.0 for a Co-Simulation FMU without structural parameters (§2.3.3 / the Co-Simulation
+/// state table): before initialization variables with initial exact/approx and inputs; in
+/// Initialization Mode initial exact and inputs; in Step Mode inputs and tunable parameters.
+pub fn settable_in(v: &Variable, st: MachineState, version: Version) -> Result<(), String> {
     let why = |s: &str| {
         Err(format!(
             "\"{}\" (causality={}, variability={}) cannot be set in state {}: {s}",
             v.name,
             v.causality.xml_name(),
             v.variability.xml_name(),
-            st.name()
+            st.name_in(version)
         ))
     };
     if v.variability == Variability::Constant {
@@ -302,9 +352,15 @@ fn out_of_bounds(v: &Variable, x: f64) -> Fail {
 }
 
 impl<M: CoSimModel> Instance<M> {
-    pub(crate) fn new(model: M, log: Log, info: InstantiationInfo, guid16: [u8; 16]) -> Self {
+    pub(crate) fn new(
+        model: M,
+        log: Log,
+        info: InstantiationInfo,
+        guid16: [u8; 16],
+        version: Version,
+    ) -> Self {
         Instance {
-            header: InstanceHeader::ours(),
+            header: InstanceHeader::ours(version),
             model,
             log,
             info,
@@ -320,7 +376,24 @@ impl<M: CoSimModel> Instance<M> {
             strings: vec![Vec::new(); M::VARIABLES.len()],
             states: Vec::new(),
             index: table::index_of(M::VARIABLES),
+            version,
+            scratch: Vec::new(),
         }
+    }
+
+    /// The standard this instance was created through.
+    pub fn version(&self) -> Version {
+        self.version
+    }
+
+    /// The current state (for the FMI 3.0 layer's out-arguments and messages).
+    pub fn machine_state(&self) -> MachineState {
+        self.state
+    }
+
+    /// The current state's name in this instance's standard.
+    pub fn state_name(&self) -> &'static str {
+        self.state.name_in(self.version)
     }
 
     /// Free every FMUstate and invalidate the instance (called by fmi2FreeInstance).
@@ -441,7 +514,13 @@ impl<M: CoSimModel> Instance<M> {
             self.log.log(
                 fmi2Status::OK,
                 Category::Calls,
-                format_args!("fmi2DoStep: t = {t}, h = {h}"),
+                format_args!(
+                    "{}: t = {t}, h = {h}",
+                    match self.version {
+                        Version::Fmi2 => "fmi2DoStep",
+                        Version::Fmi3 => "fmi3DoStep",
+                    }
+                ),
             );
         }
         // The master's communication point (within tolerance) becomes the FMU time, so the two
@@ -601,7 +680,7 @@ impl<M: CoSimModel> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let (_, v) = var::<M>(self.index, vr, VarType::Real)?;
-            settable(v, self.state).map_err(Fail::Arg)?;
+            settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
             if !x.is_finite() {
                 return Err(Fail::Arg(format!(
                     "value {x} for \"{}\" is not finite",
@@ -620,7 +699,7 @@ impl<M: CoSimModel> Instance<M> {
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let (_, v) = var::<M>(self.index, vr, VarType::Integer)?;
-            settable(v, self.state).map_err(Fail::Arg)?;
+            settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
             check_bounds(v, x as f64)?;
             self.model.validate_integer(vr, x)?;
         }
@@ -635,10 +714,14 @@ impl<M: CoSimModel> Instance<M> {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let (_, v) = var::<M>(self.index, vr, VarType::Boolean)?;
-            settable(v, self.state).map_err(Fail::Arg)?;
+            settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
             if x != 0 && x != 1 {
+                let (t, f) = match self.version {
+                    Version::Fmi2 => ("fmi2True", "fmi2False"),
+                    Version::Fmi3 => ("fmi3True", "fmi3False"),
+                };
                 return Err(Fail::Arg(format!(
-                    "value {x} for \"{}\" is neither fmi2True (1) nor fmi2False (0)",
+                    "value {x} for \"{}\" is neither {t} (1) nor {f} (0)",
                     v.name
                 )));
             }
@@ -654,7 +737,7 @@ impl<M: CoSimModel> Instance<M> {
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> CallResult {
         for (&vr, &x) in vrs.iter().zip(values) {
             let (_, v) = var::<M>(self.index, vr, VarType::String)?;
-            settable(v, self.state).map_err(Fail::Arg)?;
+            settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
             self.model.validate_string(vr, x)?;
         }
         for (&vr, &x) in vrs.iter().zip(values) {

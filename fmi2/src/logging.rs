@@ -1,4 +1,6 @@
-//! Logging through the host's `fmi2CallbackLogger`.
+//! Logging through the host's `fmi2CallbackLogger` (FMI 2.0) or `fmi3LogMessageCallback`
+//! (FMI 3.0, used by the `fmi3` layer): one logger, one category mask and one rule for what is
+//! always sent, whichever standard the instance was created through.
 //!
 //! Every message goes out as `logger(env, instanceName, status, category, "%s", message)`: the
 //! message is never used as a format string. Errors, fatal errors and discards (the reason a
@@ -8,6 +10,7 @@
 
 use crate::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
 use core::ffi::CStr;
+use core::ffi::{c_char, c_int, c_void};
 use std::ffi::CString;
 use std::fmt::{self, Write as _};
 
@@ -52,9 +55,26 @@ pub enum Category {
 
 const ALL_MASK: u32 = (1 << CATEGORIES.len()) - 1;
 
+/// `fmi3LogMessageCallback` (FMI 3.0 `fmi3FunctionTypes.h`): not variadic, no instance name,
+/// the status as a C enum (an `int`). Declared here because [`Log`] sends through it; the
+/// `fmi3` crate's C types name the same type.
+pub type Fmi3LogMessage = unsafe extern "C" fn(
+    instance_environment: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+);
+
+/// The host's callback, of the standard the instance was created through.
+#[derive(Copy, Clone)]
+enum Sink {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(Fmi3LogMessage),
+}
+
 /// The logger of one instance. Models receive `&mut Log` in their hooks and `do_step`.
 pub struct Log {
-    logger: Option<fmi2CallbackLogger>,
+    logger: Option<Sink>,
     env: fmi2ComponentEnvironment,
     instance_name: CString,
     mask: u32,
@@ -68,6 +88,27 @@ unsafe impl Send for Log {}
 impl Log {
     pub(crate) fn new(
         logger: Option<fmi2CallbackLogger>,
+        env: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        Self::with_sink(logger.map(Sink::Fmi2), env, instance_name, logging_on)
+    }
+
+    /// The logger of an FMI 3.0 instance: `logMessage` may be NULL (FMI 3.0 allows it; the
+    /// instance then logs nothing).
+    #[doc(hidden)]
+    pub fn new_fmi3(
+        logger: Option<Fmi3LogMessage>,
+        env: *mut c_void,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        Self::with_sink(logger.map(Sink::Fmi3), env, instance_name, logging_on)
+    }
+
+    fn with_sink(
+        logger: Option<Sink>,
         env: fmi2ComponentEnvironment,
         instance_name: &str,
         logging_on: bool,
@@ -121,17 +162,24 @@ impl Log {
         }
         self.buf.push('\0');
         let category = CATEGORIES[cat as usize].0;
-        // SAFETY: the host gave us this C-variadic logger; "%s" consumes exactly one `char*`,
-        // which is our NUL-terminated buffer, alive for the duration of the call.
-        unsafe {
-            logger(
-                self.env,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                self.buf.as_ptr() as *const core::ffi::c_char,
-            );
+        let message = self.buf.as_ptr() as *const c_char;
+        match logger {
+            // SAFETY: the host gave us this C-variadic logger; "%s" consumes exactly one
+            // `char*`, which is our NUL-terminated buffer, alive for the duration of the call.
+            Sink::Fmi2(f) => unsafe {
+                f(
+                    self.env,
+                    self.instance_name.as_ptr(),
+                    status,
+                    category.as_ptr(),
+                    c"%s".as_ptr(),
+                    message,
+                );
+            },
+            // SAFETY: the host's fmi3LogMessageCallback; both strings are NUL-terminated and
+            // alive for the call. fmi2Status and fmi3Status share the values 0..=4, and only
+            // those are logged (fmi2Pending is never a log status).
+            Sink::Fmi3(f) => unsafe { f(self.env, status as c_int, category.as_ptr(), message) },
         }
     }
 

@@ -77,25 +77,31 @@ pub struct BinaryTexts {
 /// `dlopen` an FMU binary built with [`crate::export_fmi2!`] and read its texts through
 /// `fmi2rs_get_text`.
 pub fn read_binary_texts(binary: &Path) -> Result<BinaryTexts, PackageError> {
+    read_binary_texts_via(binary, "fmi2rs_get_text")
+}
+
+/// [`read_binary_texts`] through another exported text function of the same signature
+/// (`fmi3rs_get_text` of the FMI 3.0 layer, which answers the FMI 3.0 modelDescription.xml).
+pub fn read_binary_texts_via(binary: &Path, symbol: &str) -> Result<BinaryTexts, PackageError> {
     type GetText = unsafe extern "C" fn(core::ffi::c_int, *mut core::ffi::c_char, usize) -> usize;
     let b = |e: String| PackageError::Binary(format!("{}: {e}", binary.display()));
     // SAFETY: loading runs no Rust initialisers (the layer has no global constructors).
     let lib = unsafe { libloading::Library::new(binary) }.map_err(|e| b(e.to_string()))?;
     let get: libloading::Symbol<GetText> =
-        unsafe { lib.get(b"fmi2rs_get_text\0") }.map_err(|e| b(e.to_string()))?;
+        unsafe { lib.get(symbol.as_bytes()) }.map_err(|e| b(e.to_string()))?;
     let read = |kind: i32| -> Result<String, PackageError> {
         // SAFETY: a NULL buffer asks for the size only.
         let need = unsafe { get(kind, core::ptr::null_mut(), 0) };
         if need == 0 {
             return Err(b(format!(
-                "fmi2rs_get_text({kind}) failed (invalid variable table?)"
+                "{symbol}({kind}) failed (invalid variable table?)"
             )));
         }
         let mut buf = vec![0u8; need];
         // SAFETY: `buf` has `need` bytes.
         let got = unsafe { get(kind, buf.as_mut_ptr() as *mut core::ffi::c_char, need) };
         if got != need {
-            return Err(b(format!("fmi2rs_get_text({kind}) changed size")));
+            return Err(b(format!("{symbol}({kind}) changed size")));
         }
         buf.pop();
         String::from_utf8(buf).map_err(|_| b("text is not UTF-8".into()))
@@ -155,7 +161,29 @@ fn check_resource_path(p: &str) -> Result<(), PackageError> {
 
 /// Write an `.fmu` atomically (temporary file in the same directory, then rename).
 pub fn write_fmu(c: &FmuContents, out: &Path) -> Result<(), PackageError> {
-    let mut resources = c.resources.clone();
+    write_archive(
+        &c.model_description_xml,
+        &[(
+            format!("binaries/linux64/{}.so", c.model_identifier),
+            c.binary.clone(),
+        )],
+        &c.documentation_html,
+        &c.resources,
+        out,
+    )
+}
+
+/// Write an `.fmu` atomically: `modelDescription.xml`, each binary at its path in the archive
+/// (`binaries/<platform>/<id>.<ext>`, in the order given), `documentation/index.html`, the
+/// resources (sorted). Shared by the FMI 2.0 and FMI 3.0 packagers.
+pub fn write_archive(
+    model_description_xml: &str,
+    binaries: &[(String, PathBuf)],
+    documentation_html: &str,
+    resources: &[(String, PathBuf)],
+    out: &Path,
+) -> Result<(), PackageError> {
+    let mut resources = resources.to_vec();
     resources.sort_by(|a, b| a.0.cmp(&b.0));
     for w in resources.windows(2) {
         if w[0].0 == w[1].0 {
@@ -191,14 +219,13 @@ pub fn write_fmu(c: &FmuContents, out: &Path) -> Result<(), PackageError> {
                 .unix_permissions(mode)
         };
         z.start_file("modelDescription.xml", opts(0o644))?;
-        z.write_all(c.model_description_xml.as_bytes())?;
-        z.start_file(
-            format!("binaries/linux64/{}.so", c.model_identifier),
-            opts(0o755),
-        )?;
-        z.write_all(&fs::read(&c.binary)?)?;
+        z.write_all(model_description_xml.as_bytes())?;
+        for (path, binary) in binaries {
+            z.start_file(path.as_str(), opts(0o755))?;
+            z.write_all(&fs::read(binary)?)?;
+        }
         z.start_file("documentation/index.html", opts(0o644))?;
-        z.write_all(c.documentation_html.as_bytes())?;
+        z.write_all(documentation_html.as_bytes())?;
         for (p, src) in &resources {
             z.start_file(format!("resources/{p}"), opts(0o644))?;
             z.write_all(&fs::read(src)?)?;

@@ -137,6 +137,19 @@ pub struct Variable {
     /// `initial="exact"` variables, the independent variable) this value depends on.
     /// `None` = every known (conservative).
     pub initial_depends_on: Option<&'static [u32]>,
+    /// Set by [`crate::blocks::block`]: this variable is element `index` (0-based) of a block
+    /// of `len` elements. The FMI 2.0 layer ignores it (its variables are scalars); the FMI 3.0
+    /// layer (`fmi3`) declares each block as one array variable. Not part of the GUID.
+    pub block: Option<BlockPos>,
+}
+
+/// Where a variable sits in its indexed block (see [`Variable::block`]).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct BlockPos {
+    /// 0-based position in the block.
+    pub index: u32,
+    /// Number of elements of the block.
+    pub len: u32,
 }
 
 impl Variable {
@@ -156,6 +169,7 @@ impl Variable {
             description: "",
             depends_on: None,
             initial_depends_on: None,
+            block: None,
         }
     }
     /// A Real local, continuous variable (change it with the builder methods).

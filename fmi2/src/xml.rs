@@ -92,7 +92,8 @@ pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> Result<String, 
     })
 }
 
-fn check_info(info: &ModelInfo) -> Result<(), TableError> {
+/// The checks of `ModelInfo` both standards' XML generators make.
+pub fn check_info(info: &ModelInfo) -> Result<(), TableError> {
     let mut p = Vec::new();
     let id = info.model_identifier;
     let ok_id = !id.is_empty()
@@ -154,33 +155,7 @@ fn write_xml(info: &ModelInfo, vars: &[Variable], guid: &str) -> io::Result<Stri
         }
         cs.write_empty()?;
 
-        let units = used_units(vars);
-        if !units.is_empty() {
-            w.create_element("UnitDefinitions")
-                .write_inner_content(|w| {
-                    for u in &units {
-                        let b = units::parse(u).map_err(io::Error::other)?;
-                        let mut attrs: Vec<(&str, String)> = b
-                            .exponents()
-                            .iter()
-                            .filter(|(_, e)| *e != 0)
-                            .map(|(n, e)| (*n, e.to_string()))
-                            .collect();
-                        if b.factor != 1.0 {
-                            attrs.push(("factor", fmt_f64(b.factor)));
-                        }
-                        w.create_element("Unit")
-                            .with_attribute(("name", *u))
-                            .write_inner_content(|w| {
-                                w.create_element("BaseUnit")
-                                    .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
-                                    .write_empty()?;
-                                Ok(())
-                            })?;
-                    }
-                    Ok(())
-                })?;
-        }
+        write_unit_definitions(w, vars)?;
 
         w.create_element("LogCategories").write_inner_content(|w| {
             for (c, d) in CATEGORIES.iter().chain(core::iter::once(&LOG_ALL)) {
@@ -193,16 +168,7 @@ fn write_xml(info: &ModelInfo, vars: &[Variable], guid: &str) -> io::Result<Stri
             Ok(())
         })?;
 
-        let d = info.default_experiment;
-        let mut de = w
-            .create_element("DefaultExperiment")
-            .with_attribute(("startTime", fmt_f64(d.start_time).as_str()))
-            .with_attribute(("stopTime", fmt_f64(d.stop_time).as_str()));
-        if let Some(t) = d.tolerance {
-            de = de.with_attribute(("tolerance", fmt_f64(t).as_str()));
-        }
-        de.with_attribute(("stepSize", fmt_f64(d.step_size).as_str()))
-            .write_empty()?;
+        write_default_experiment(w, info)?;
 
         w.create_element("ModelVariables")
             .write_inner_content(|w| {
@@ -248,6 +214,53 @@ fn write_xml(info: &ModelInfo, vars: &[Variable], guid: &str) -> io::Result<Stri
     let mut s = String::from_utf8(w.into_inner()).map_err(io::Error::other)?;
     s.push('\n');
     Ok(s)
+}
+
+/// `<UnitDefinitions>` of the units the table uses (the same element in FMI 2.0 and 3.0).
+pub fn write_unit_definitions(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> io::Result<()> {
+    let units = used_units(vars);
+    if !units.is_empty() {
+        w.create_element("UnitDefinitions")
+            .write_inner_content(|w| {
+                for u in &units {
+                    let b = units::parse(u).map_err(io::Error::other)?;
+                    let mut attrs: Vec<(&str, String)> = b
+                        .exponents()
+                        .iter()
+                        .filter(|(_, e)| *e != 0)
+                        .map(|(n, e)| (*n, e.to_string()))
+                        .collect();
+                    if b.factor != 1.0 {
+                        attrs.push(("factor", fmt_f64(b.factor)));
+                    }
+                    w.create_element("Unit")
+                        .with_attribute(("name", *u))
+                        .write_inner_content(|w| {
+                            w.create_element("BaseUnit")
+                                .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
+                                .write_empty()?;
+                            Ok(())
+                        })?;
+                }
+                Ok(())
+            })?;
+    }
+    Ok(())
+}
+
+/// `<DefaultExperiment>` (the same element in FMI 2.0 and 3.0).
+pub fn write_default_experiment(w: &mut Writer<Vec<u8>>, info: &ModelInfo) -> io::Result<()> {
+    let d = info.default_experiment;
+    let mut de = w
+        .create_element("DefaultExperiment")
+        .with_attribute(("startTime", fmt_f64(d.start_time).as_str()))
+        .with_attribute(("stopTime", fmt_f64(d.stop_time).as_str()));
+    if let Some(t) = d.tolerance {
+        de = de.with_attribute(("tolerance", fmt_f64(t).as_str()));
+    }
+    de.with_attribute(("stepSize", fmt_f64(d.step_size).as_str()))
+        .write_empty()?;
+    Ok(())
 }
 
 fn unknown(w: &mut Writer<Vec<u8>>, vars: &[Variable], v: &Variable, deps: &str) -> io::Result<()> {

@@ -444,6 +444,8 @@ impl CoSimModel for ControllerFmu {
 }
 
 fmi2::export_fmi2!(ControllerFmu);
+// The same binary is the FMI 3.0 FMU: all its symbols are fmi3*, none clashes (docs/fmi.md).
+fmi3::export_fmi3!(ControllerFmu);
 
 #[cfg(test)]
 mod tests;

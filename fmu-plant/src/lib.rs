@@ -381,6 +381,8 @@ impl CoSimModel for PlantFmu {
 }
 
 fmi2::export_fmi2!(PlantFmu);
+// The same binary is the FMI 3.0 FMU: all its symbols are fmi3*, none clashes (docs/fmi.md).
+fmi3::export_fmi3!(PlantFmu);
 
 #[cfg(test)]
 mod tests;

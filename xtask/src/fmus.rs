@@ -3,6 +3,10 @@
 //! `target/fmu/octorotor_ftc.fmu` with `fmi2::package`, then writes the SSP of the closed
 //! loop, `target/fmu/octoftc.ssp` (`ssp.rs`).
 //!
+//! FMI 3.0: the same cdylibs also export the FMI 3.0 ABI (`fmi3::export_fmi3!`) and are
+//! packaged again as `target/fmu/fmi3/<id>.fmu` (`binaries/x86_64-linux/<id>.so`, see
+//! [`fmi3_binaries`]), checked against `modelDescription/fmi3/<id>.xml`.
+//!
 //! The modelDescription.xml of each archive is read out of the built binary itself
 //! (`fmi2rs_get_text`, docs/fmi.md). It must equal the committed copy under
 //! `modelDescription/`; with `--update-model-descriptions` the committed copy is rewritten from
@@ -47,6 +51,43 @@ pub fn target_dir(root: &Path) -> PathBuf {
         Some(dir) => root.join(dir),
         None => root.join("target"),
     }
+}
+
+/// The FMI 3.0 platforms packaged into `target/fmu/fmi3/*.fmu`: `(platform tuple, the
+/// cdylib's path relative to the target directory)`. The first must load on this machine (the
+/// packager reads the XML out of it). The same cdylib serves FMI 2.0 and FMI 3.0, so a
+/// cross-built binary (x86_64-windows, aarch64-linux) is added here as one more pair.
+pub fn fmi3_binaries(target: &Path, fmu: &FmuCrate) -> Vec<(String, PathBuf)> {
+    vec![(
+        "x86_64-linux".to_owned(),
+        target.join("release").join(fmu.library),
+    )]
+}
+
+/// The committed FMI 3.0 modelDescription.xml of a model.
+pub fn committed_fmi3_model_description(root: &Path, model_identifier: &str) -> PathBuf {
+    root.join("modelDescription")
+        .join("fmi3")
+        .join(format!("{model_identifier}.xml"))
+}
+
+/// Compare `xml` with the committed copy, or rewrite the copy (atomically) when updating.
+fn check_committed(committed: &Path, xml: &str, update: bool, package: &str) -> Result<()> {
+    if update {
+        std::fs::create_dir_all(committed.parent().expect("has a parent"))?;
+        ftc::gains::write_atomic(committed, xml.as_bytes())?;
+        println!("updated {}", committed.display());
+    } else {
+        let current = std::fs::read_to_string(committed).unwrap_or_default();
+        if current != xml {
+            bail!(
+                "{} differs from the modelDescription.xml the {package} binary generates; \
+                 run `cargo xtask fmus --update-model-descriptions`, review the diff and commit it",
+                committed.display(),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The committed modelDescription.xml of a model.
@@ -106,21 +147,20 @@ pub fn run(root: &Path, update_model_descriptions: bool) -> Result<Vec<PathBuf>>
             );
         }
         let committed = committed_model_description(root, fmu.model_identifier);
-        if update_model_descriptions {
-            std::fs::create_dir_all(committed.parent().expect("has a parent"))?;
-            ftc::gains::write_atomic(&committed, texts.model_description_xml.as_bytes())?;
-            println!("updated {}", committed.display());
-        } else {
-            let current = std::fs::read_to_string(&committed).unwrap_or_default();
-            if current != texts.model_description_xml {
-                bail!(
-                    "{} differs from the modelDescription.xml the {} binary generates; \
-                     run `cargo xtask fmus --update-model-descriptions`, review the diff and commit it",
-                    committed.display(),
-                    fmu.package
-                );
-            }
-        }
+        check_committed(
+            &committed,
+            &texts.model_description_xml,
+            update_model_descriptions,
+            fmu.package,
+        )?;
+        let fmi3_texts = fmi2::package::read_binary_texts_via(&binary, "fmi3rs_get_text")
+            .with_context(|| format!("reading the FMI 3.0 texts of {}", binary.display()))?;
+        check_committed(
+            &committed_fmi3_model_description(root, fmu.model_identifier),
+            &fmi3_texts.model_description_xml,
+            update_model_descriptions,
+            fmu.package,
+        )?;
         let resources: Vec<(String, PathBuf)> = fmu
             .resources
             .iter()
@@ -134,6 +174,18 @@ pub fn run(root: &Path, update_model_descriptions: bool) -> Result<Vec<PathBuf>>
             .with_context(|| format!("packaging {}", out.display()))?;
         println!("wrote {} (GUID {})", out.display(), texts.guid);
         written.push(out);
+        // FMI 3.0: the same (stripped) binaries, one per platform.
+        let mut shipped3 = Vec::new();
+        for (platform, built) in fmi3_binaries(&target, fmu) {
+            let dir = target.join("fmu-binaries").join(&platform);
+            shipped3.push((platform, stripped_copy(&built, &dir)?));
+        }
+        let out3 = out_dir
+            .join("fmi3")
+            .join(format!("{}.fmu", fmu.model_identifier));
+        let t3 = fmi3::package::package_binaries(&shipped3, &resources, &prose, &out3)
+            .with_context(|| format!("packaging {}", out3.display()))?;
+        println!("wrote {} (instantiationToken {})", out3.display(), t3.guid);
     }
     let ssp = out_dir.join("octoftc.ssp");
     crate::ssp::write(&written[0], &written[1], &ssp)?;

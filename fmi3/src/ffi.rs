@@ -1,0 +1,685 @@
+//! The bodies of the FMI 3.0 functions, generic over the model. [`crate::export_fmi3!`] emits
+//! one `#[unsafe(no_mangle)] extern "C"` wrapper per function that forwards here.
+//!
+//! Every body runs in the shared core's frame (`fmi2::ffi::call_in` with
+//! [`Version::Fmi3`]): the same panic boundary, instance header check, state machine, call
+//! trace and error report as the FMI 2.0 functions, on the same `Instance<M>`. What is FMI 3.0
+//! here: the argument lists, arrays (a reference is expanded to its elements' table
+//! references by [`crate::layout::Layout::expand`], which also checks `nValues`), `bool`
+//! Booleans, the native `resourcePath`, the non-variadic `logMessage`, and the functions a
+//! Co-Simulation FMU without events does not support (each a logged `fmi3Error`).
+
+use crate::layout::{Layout, type_name};
+use crate::types::*;
+use core::ffi::c_char;
+use fmi2::ffi::{self as core_ffi, arg, c_str, call_in, slice, slice_mut};
+use fmi2::instance::{CallResult, Fail, Instance, Version, mask};
+use fmi2::logging::{Fmi3LogMessage, Log};
+use fmi2::model::{CoSimModel, InstantiationInfo};
+use fmi2::table::VarType;
+use fmi2::types::fmi2Status;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+
+const V: Version = Version::Fmi3;
+
+/// The layout the export macro caches for its model; `None` if the table is invalid (then
+/// instantiation fails, so no instance function is reached with it).
+pub type LayoutRef = Option<&'static Layout>;
+
+fn layout(l: LayoutRef) -> Result<&'static Layout, Fail> {
+    l.ok_or_else(|| {
+        Fail::Arg("the variable table is invalid (see fmi3InstantiateCoSimulation)".into())
+    })
+}
+
+unsafe fn call<M: CoSimModel>(
+    c: fmi3Instance,
+    fname: &'static str,
+    allowed: u16,
+    body: impl FnOnce(&mut Instance<M>) -> CallResult,
+) -> fmi3Status {
+    unsafe { call_in::<M>(c, V, fname, allowed, body) }.into()
+}
+
+// ---- functions without an instance -------------------------------------------------------
+
+pub fn get_version() -> *const c_char {
+    fmi3Version.as_ptr()
+}
+
+/// `fmi3InstantiateCoSimulation`: NULL on any error, logged through `logMessage` if given.
+///
+/// # Safety
+/// Pointer arguments must be NULL or valid per FMI 3.0.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_co_simulation<M: CoSimModel>(
+    l: LayoutRef,
+    instance_name: fmi3String,
+    instantiation_token: fmi3String,
+    resource_path: fmi3String,
+    visible: fmi3BooleanIn,
+    logging_on: fmi3BooleanIn,
+    event_mode_used: fmi3BooleanIn,
+    _early_return_allowed: fmi3BooleanIn,
+    _required_intermediate_variables: *const fmi3ValueReference,
+    n_required_intermediate_variables: usize,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: Option<Fmi3LogMessage>,
+    _intermediate_update: Option<fmi3IntermediateUpdateCallback>,
+) -> fmi3Instance {
+    const F: &str = "fmi3InstantiateCoSimulation";
+    catch_unwind(AssertUnwindSafe(|| {
+        let name = unsafe { c_str(instance_name, "instanceName") };
+        let mut log = Log::new_fmi3(
+            log_message,
+            instance_environment,
+            name.as_deref().unwrap_or("?"),
+            logging_on != 0,
+        );
+        let mut fail = |msg: &str| core_ffi::instantiate_failed(&mut log, F, msg);
+        let name = match name {
+            Ok(n) if !n.is_empty() => n,
+            Ok(_) => return fail("instanceName is empty"),
+            Err(e) => return fail(&e),
+        };
+        if event_mode_used != 0 {
+            return fail("eventModeUsed = fmi3True, but this FMU has no Event Mode (hasEventMode=\"false\")");
+        }
+        if n_required_intermediate_variables != 0 {
+            return fail(&format!(
+                "{n_required_intermediate_variables} requiredIntermediateVariables given, but this FMU provides no intermediate update (providesIntermediateUpdate=\"false\")"
+            ));
+        }
+        if l.is_none() {
+            let e = crate::layout::layout_of(M::VARIABLES).err().map(|e| e.to_string());
+            return fail(&e.unwrap_or_else(|| "invalid variable table".into()));
+        }
+        // FMI 3.0 passes a native path (with a trailing separator), not a URI.
+        let location = unsafe { c_str(resource_path, "resourcePath") }
+            .ok()
+            .filter(|p| !p.is_empty())
+            .map(str::to_owned);
+        let info = InstantiationInfo {
+            instance_name: name.to_owned(),
+            resource_dir: location.as_deref().map(PathBuf::from),
+            resource_location: location,
+            visible: visible != 0,
+        };
+        let token = unsafe { c_str(instantiation_token, "instantiationToken") };
+        core_ffi::create_instance::<M>(V, log, F, "instantiationToken", token, info)
+    }))
+    .unwrap_or(core::ptr::null_mut())
+}
+
+/// `fmi3InstantiateModelExchange` / `fmi3InstantiateScheduledExecution`: refused, logged.
+///
+/// # Safety
+/// `instance_name` NULL or a C string.
+pub unsafe fn instantiate_unsupported(
+    fname: &str,
+    interface: &str,
+    instance_name: fmi3String,
+    logging_on: fmi3BooleanIn,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: Option<Fmi3LogMessage>,
+) -> fmi3Instance {
+    catch_unwind(AssertUnwindSafe(|| {
+        let name = unsafe { c_str(instance_name, "instanceName") };
+        let mut log = Log::new_fmi3(
+            log_message,
+            instance_environment,
+            name.as_deref().unwrap_or("?"),
+            logging_on != 0,
+        );
+        core_ffi::instantiate_failed(
+            &mut log,
+            fname,
+            &format!("{interface} is not supported: this FMU implements Co-Simulation only"),
+        )
+    }))
+    .unwrap_or(core::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` NULL or a live instance.
+pub unsafe fn free_instance<M: CoSimModel>(c: fmi3Instance) {
+    unsafe { core_ffi::free_instance_in::<M>(c, V, "fmi3FreeInstance") }
+}
+
+// ---- lifecycle -------------------------------------------------------------------------------
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn set_debug_logging<M: CoSimModel>(
+    c: fmi3Instance,
+    logging_on: fmi3BooleanIn,
+    n: usize,
+    categories: *const fmi3String,
+) -> fmi3Status {
+    unsafe {
+        core_ffi::set_debug_logging_in::<M>(
+            c,
+            V,
+            "fmi3SetDebugLogging",
+            (logging_on != 0) as fmi2::types::fmi2Boolean,
+            n,
+            categories,
+        )
+    }
+    .into()
+}
+
+/// `fmi3EnterInitializationMode`: the experiment (FMI 2.0's fmi2SetupExperiment) and the mode
+/// change in one call; invalid times are an error in *Instantiated*, nothing changed.
+///
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn enter_initialization_mode<M: CoSimModel>(
+    c: fmi3Instance,
+    tolerance_defined: fmi3BooleanIn,
+    tolerance: fmi3Float64,
+    start_time: fmi3Float64,
+    stop_time_defined: fmi3BooleanIn,
+    stop_time: fmi3Float64,
+) -> fmi3Status {
+    unsafe {
+        call::<M>(c, "fmi3EnterInitializationMode", mask::INSTANTIATED, |i| {
+            i.setup_experiment(
+                (tolerance_defined != 0).then_some(tolerance),
+                start_time,
+                (stop_time_defined != 0).then_some(stop_time),
+            )?;
+            i.enter_initialization_mode()
+        })
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
+    unsafe { core_ffi::exit_initialization_mode_in::<M>(c, V, "fmi3ExitInitializationMode") }.into()
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn terminate<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
+    unsafe { core_ffi::terminate_in::<M>(c, V, "fmi3Terminate") }.into()
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn reset<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
+    unsafe { core_ffi::reset_in::<M>(c, V, "fmi3Reset") }.into()
+}
+
+// ---- getters and setters ------------------------------------------------------------------
+
+/// Run `f` on the table references of `vrs` (each array expanded), after checking types and
+/// that they hold `n_values` values. The expansion reuses the instance's scratch buffer.
+fn with_expanded<M: CoSimModel>(
+    i: &mut Instance<M>,
+    l: &Layout,
+    vrs: &[u32],
+    ty: VarType,
+    n_values: usize,
+    f: impl FnOnce(&mut Instance<M>, &[u32]) -> CallResult,
+) -> CallResult {
+    let mut ev = core::mem::take(&mut i.scratch);
+    ev.clear();
+    let r = match l.expand(vrs, ty, n_values, &mut ev) {
+        Ok(()) => f(i, &ev),
+        Err(m) => Err(Fail::Arg(m)),
+    };
+    i.scratch = ev;
+    r
+}
+
+/// The frame of every getter: pointers, then the expansion, then `read`.
+#[allow(clippy::too_many_arguments)]
+unsafe fn get<M: CoSimModel, T>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    fname: &'static str,
+    ty: VarType,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut T,
+    n_values: usize,
+    read: impl FnOnce(&mut Instance<M>, &[u32], &mut [T]) -> CallResult,
+) -> fmi3Status {
+    unsafe {
+        call::<M>(c, fname, mask::GET, |i| {
+            let l = layout(l)?;
+            let vrs = slice(vr, nvr, "valueReferences")?;
+            let out = slice_mut(values, n_values, "values")?;
+            with_expanded(i, l, vrs, ty, n_values, |i, ev| read(i, ev, out))
+        })
+    }
+}
+
+/// The frame of every setter.
+#[allow(clippy::too_many_arguments)]
+unsafe fn set<M: CoSimModel, T>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    fname: &'static str,
+    ty: VarType,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const T,
+    n_values: usize,
+    write: impl FnOnce(&mut Instance<M>, &[u32], &[T]) -> CallResult,
+) -> fmi3Status {
+    unsafe {
+        call::<M>(c, fname, mask::SET, |i| {
+            let l = layout(l)?;
+            let vrs = slice(vr, nvr, "valueReferences")?;
+            let vals = slice(values, n_values, "values")?;
+            with_expanded(i, l, vrs, ty, n_values, |i, ev| write(i, ev, vals))
+        })
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn get_float64<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut fmi3Float64,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        get::<M, _>(
+            c,
+            l,
+            "fmi3GetFloat64",
+            VarType::Real,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, ev, out| i.get_real(ev, out),
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn set_float64<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const fmi3Float64,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        set::<M, _>(
+            c,
+            l,
+            "fmi3SetFloat64",
+            VarType::Real,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, ev, v| i.set_real(ev, v),
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn get_int32<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut fmi3Int32,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        get::<M, _>(
+            c,
+            l,
+            "fmi3GetInt32",
+            VarType::Integer,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, ev, out| i.get_integer(ev, out),
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn set_int32<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const fmi3Int32,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        set::<M, _>(
+            c,
+            l,
+            "fmi3SetInt32",
+            VarType::Integer,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, ev, v| i.set_integer(ev, v),
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn get_boolean<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut fmi3Boolean,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        get::<M, _>(
+            c,
+            l,
+            "fmi3GetBoolean",
+            VarType::Boolean,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, ev, out| {
+                let mut ints = vec![0i32; ev.len()];
+                let r = i.get_boolean(ev, &mut ints)?;
+                for (o, x) in out.iter_mut().zip(ints) {
+                    *o = x != 0;
+                }
+                Ok(r)
+            },
+        )
+    }
+}
+
+/// Booleans are read as bytes (any value; 0 and 1 are accepted, others refused by the core).
+///
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn set_boolean<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const fmi3BooleanIn,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        set::<M, _>(
+            c,
+            l,
+            "fmi3SetBoolean",
+            VarType::Boolean,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, ev, v| {
+                let ints: Vec<i32> = v.iter().map(|&b| i32::from(b)).collect();
+                i.set_boolean(ev, &ints)
+            },
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn get_string<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut fmi3String,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        get::<M, _>(
+            c,
+            l,
+            "fmi3GetString",
+            VarType::String,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, ev, out| i.get_string(ev, out),
+        )
+    }
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn set_string<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const fmi3String,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        set::<M, _>(
+            c,
+            l,
+            "fmi3SetString",
+            VarType::String,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |i, ev, v| {
+                let mut strs = Vec::with_capacity(v.len());
+                for (k, &p) in v.iter().enumerate() {
+                    strs.push(c_str(p, &format!("values[{k}]")).map_err(Fail::Arg)?);
+                }
+                i.set_string(ev, &strs)
+            },
+        )
+    }
+}
+
+/// A getter or setter of a type this FMU has no variables of (Float32, Int8, …, Binary,
+/// Clock): every reference is an error naming the variable it is, or unknown; an empty call
+/// is fmi3OK.
+///
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn no_variables_of_type<M: CoSimModel>(
+    c: fmi3Instance,
+    l: LayoutRef,
+    fname: &'static str,
+    type_xml: &'static str,
+    setter: bool,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+) -> fmi3Status {
+    unsafe {
+        call::<M>(c, fname, if setter { mask::SET } else { mask::GET }, |_| {
+            let l = layout(l)?;
+            let vrs = slice(vr, nvr, "valueReferences")?;
+            match vrs.first() {
+                None => Ok(fmi2Status::OK),
+                Some(&vr) => {
+                    let v = l.get(vr).map_err(Fail::Arg)?;
+                    Err(Fail::Arg(format!(
+                        "value reference {vr} is \"{}\" of type {}, not {type_xml} (this FMU has no {type_xml} variables)",
+                        v.name,
+                        type_name(l.table[v.first].ty)
+                    )))
+                }
+            }
+        })
+    }
+}
+
+// ---- FMU state -------------------------------------------------------------------------------
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn get_fmu_state<M: CoSimModel>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
+    unsafe { core_ffi::get_fmu_state_in::<M>(c, V, "fmi3GetFMUState", s) }.into()
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn set_fmu_state<M: CoSimModel>(c: fmi3Instance, s: fmi3FMUState) -> fmi3Status {
+    unsafe { core_ffi::set_fmu_state_in::<M>(c, V, "fmi3SetFMUState", s) }.into()
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn free_fmu_state<M: CoSimModel>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
+    unsafe { core_ffi::free_fmu_state_in::<M>(c, V, "fmi3FreeFMUState", s) }.into()
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
+    c: fmi3Instance,
+    s: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    unsafe {
+        core_ffi::serialized_fmu_state_size_in::<M>(c, V, "fmi3SerializedFMUStateSize", s, size)
+    }
+    .into()
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn serialize_fmu_state<M: CoSimModel>(
+    c: fmi3Instance,
+    s: fmi3FMUState,
+    buf: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    unsafe { core_ffi::serialize_fmu_state_in::<M>(c, V, "fmi3SerializeFMUState", s, buf, size) }
+        .into()
+}
+
+/// # Safety
+/// FMI 3.0 pointer contract.
+pub unsafe fn deserialize_fmu_state<M: CoSimModel>(
+    c: fmi3Instance,
+    buf: *const fmi3Byte,
+    size: usize,
+    s: *mut fmi3FMUState,
+) -> fmi3Status {
+    unsafe {
+        core_ffi::de_serialize_fmu_state_in::<M>(c, V, "fmi3DeserializeFMUState", buf, size, s)
+    }
+    .into()
+}
+
+// ---- stepping ---------------------------------------------------------------------------------
+
+/// `fmi3DoStep`: the shared core's step; the out-arguments are written whatever the outcome
+/// (after a discard, `lastSuccessfulTime` is the step's start). All four must be non-NULL.
+///
+/// # Safety
+/// FMI 3.0 pointer contract.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: CoSimModel>(
+    c: fmi3Instance,
+    current_communication_point: fmi3Float64,
+    communication_step_size: fmi3Float64,
+    _no_set_fmu_state_prior_to_current_point: fmi3BooleanIn,
+    event_handling_needed: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    early_return: *mut fmi3Boolean,
+    last_successful_time: *mut fmi3Float64,
+) -> fmi3Status {
+    unsafe {
+        call::<M>(c, "fmi3DoStep", mask::STEP_COMPLETE, |i| {
+            if event_handling_needed.is_null()
+                || terminate_simulation.is_null()
+                || early_return.is_null()
+                || last_successful_time.is_null()
+            {
+                return arg(
+                    "an out-argument (eventHandlingNeeded, terminateSimulation, earlyReturn or lastSuccessfulTime) is NULL",
+                );
+            }
+            let r = i.do_step(current_communication_point, communication_step_size);
+            *event_handling_needed = false;
+            *terminate_simulation = i.terminate_requested();
+            *early_return = false;
+            *last_successful_time = i.last_successful_time();
+            r
+        })
+    }
+}
+
+// ---- functions this FMU does not support -------------------------------------------------------
+
+/// A function a Co-Simulation FMU without events, clocks, structural parameters or
+/// derivatives does not support: a logged `fmi3Error`, nothing changed.
+///
+/// # Safety
+/// `c` NULL or a live instance.
+pub unsafe fn unsupported<M: CoSimModel>(
+    c: fmi3Instance,
+    fname: &'static str,
+    why: &'static str,
+) -> fmi3Status {
+    unsafe {
+        call::<M>(c, fname, mask::NOT_FATAL, |_| {
+            arg(&format!("not supported: {why}"))
+        })
+    }
+}
+
+/// Why each unsupported function is refused.
+pub mod why {
+    pub const EVENTS: &str = "this FMU has no Event Mode (hasEventMode=\"false\")";
+    pub const CLOCKS: &str = "this FMU has no clocks";
+    pub const CONFIGURATION: &str =
+        "this FMU has no structural parameters, so no Configuration Mode";
+    pub const MODEL_EXCHANGE: &str = "Model Exchange: this FMU implements Co-Simulation only";
+    pub const SCHEDULED: &str = "Scheduled Execution: this FMU implements Co-Simulation only";
+    pub const DIRECTIONAL: &str = "providesDirectionalDerivatives=\"false\"";
+    pub const ADJOINT: &str = "providesAdjointDerivatives=\"false\"";
+    pub const OUTPUT_DERIVATIVES: &str = "maxOutputDerivativeOrder=\"0\"";
+    pub const DEPENDENCIES: &str = "providesPerElementDependencies=\"false\" (the dependencies are in modelDescription.xml's ModelStructure)";
+}
+
+// ---- build-time introspection ------------------------------------------------------------------
+
+/// The texts `fmi3rs_get_text` returns (kinds as `fmi2::ffi::text_kind`; the model
+/// description is the FMI 3.0 one, the GUID the instantiation token).
+pub fn text<M: CoSimModel>(kind: i32) -> Result<String, String> {
+    use fmi2::ffi::text_kind;
+    match kind {
+        text_kind::MODEL_DESCRIPTION => {
+            crate::xml::model_description(&M::INFO, M::VARIABLES).map_err(|e| e.to_string())
+        }
+        k => fmi2::ffi::text::<M>(k),
+    }
+}
+
+/// # Safety
+/// `buf` NULL or `size` writable bytes.
+pub unsafe fn get_text<M: CoSimModel>(kind: i32, buf: *mut c_char, size: usize) -> usize {
+    unsafe { core_ffi::get_text_with(|k| text::<M>(k), kind, buf, size) }
+}
