@@ -727,7 +727,7 @@ macro_rules! export_fmi3 {
                 c: fmi3Instance,
                 _a: *mut fmi3Boolean,
                 _b: *mut fmi3Boolean,
-                _c: *mut fmi3Boolean,
+                _cn: *mut fmi3Boolean,
                 _d: *mut fmi3Boolean,
                 _e: *mut fmi3Boolean,
                 _t: *mut fmi3Float64,
@@ -830,7 +830,7 @@ macro_rules! export_fmi3 {
                 c: fmi3Instance,
                 _vr: VR,
                 _nvr: usize,
-                _c: *mut fmi3UInt64,
+                _cn: *mut fmi3UInt64,
                 _r: *mut fmi3UInt64,
                 _q: *mut fmi3IntervalQualifier,
             ) -> fmi3Status {
@@ -850,7 +850,7 @@ macro_rules! export_fmi3 {
                 c: fmi3Instance,
                 _vr: VR,
                 _nvr: usize,
-                _c: *mut fmi3UInt64,
+                _cn: *mut fmi3UInt64,
                 _r: *mut fmi3UInt64,
             ) -> fmi3Status {
                 unsafe { f::unsupported::<__M>(c, "fmi3GetShiftFraction", why::CLOCKS) }
@@ -869,7 +869,7 @@ macro_rules! export_fmi3 {
                 c: fmi3Instance,
                 _vr: VR,
                 _nvr: usize,
-                _c: *const fmi3UInt64,
+                _cn: *const fmi3UInt64,
                 _r: *const fmi3UInt64,
             ) -> fmi3Status {
                 unsafe { f::unsupported::<__M>(c, "fmi3SetIntervalFraction", why::CLOCKS) }
@@ -888,7 +888,7 @@ macro_rules! export_fmi3 {
                 c: fmi3Instance,
                 _vr: VR,
                 _nvr: usize,
-                _c: *const fmi3UInt64,
+                _cn: *const fmi3UInt64,
                 _r: *const fmi3UInt64,
             ) -> fmi3Status {
                 unsafe { f::unsupported::<__M>(c, "fmi3SetShiftFraction", why::CLOCKS) }

@@ -25,7 +25,7 @@ fn enum_values_match_the_header() {
     assert_eq!(fmi3IntervalQualifier::IntervalUnchanged.0, 1);
     assert_eq!(fmi3IntervalQualifier::IntervalChanged.0, 2);
     // #define fmi3True true / fmi3False false; #define fmi3Version "3.0"
-    assert!(fmi3True && !fmi3False);
+    const { assert!(fmi3True && !fmi3False) };
     assert_eq!(fmi3Version.to_str().unwrap(), "3.0");
 }
 
