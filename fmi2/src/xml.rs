@@ -128,23 +128,9 @@ pub fn check_info(info: &ModelInfo) -> Result<(), TableError> {
 fn write_xml(info: &ModelInfo, vars: &[Variable], guid: &str) -> io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let mut root = w
+    let root = w
         .create_element("fmiModelDescription")
-        .with_attribute(("fmiVersion", "2.0"))
-        .with_attribute(("modelName", info.model_name))
-        .with_attribute(("guid", guid));
-    if !info.description.is_empty() {
-        root = root.with_attribute(("description", info.description));
-    }
-    if !info.author.is_empty() {
-        root = root.with_attribute(("author", info.author));
-    }
-    if !info.version.is_empty() {
-        root = root.with_attribute(("version", info.version));
-    }
-    root = root
-        .with_attribute(("generationTool", info.generation_tool))
-        .with_attribute(("variableNamingConvention", "structured"))
+        .with_attributes(root_attributes(info, "2.0", ("guid", guid)))
         .with_attribute(("numberOfEventIndicators", "0"));
     root.write_inner_content(|w| {
         let mut cs = w
@@ -214,6 +200,33 @@ fn write_xml(info: &ModelInfo, vars: &[Variable], guid: &str) -> io::Result<Stri
     let mut s = String::from_utf8(w.into_inner()).map_err(io::Error::other)?;
     s.push('\n');
     Ok(s)
+}
+
+/// The attributes of `<fmiModelDescription>` both standards write, in this order:
+/// `fmiVersion`, `modelName`, the GUID / instantiation token, the optional `description`,
+/// `author` and `version`, `generationTool`, `variableNamingConvention`.
+pub fn root_attributes<'a>(
+    info: &'a ModelInfo,
+    fmi_version: &'a str,
+    token: (&'a str, &'a str),
+) -> Vec<(&'a str, &'a str)> {
+    let mut a = vec![
+        ("fmiVersion", fmi_version),
+        ("modelName", info.model_name),
+        token,
+    ];
+    for (k, v) in [
+        ("description", info.description),
+        ("author", info.author),
+        ("version", info.version),
+    ] {
+        if !v.is_empty() {
+            a.push((k, v));
+        }
+    }
+    a.push(("generationTool", info.generation_tool));
+    a.push(("variableNamingConvention", "structured"));
+    a
 }
 
 /// `<UnitDefinitions>` of the units the table uses (the same element in FMI 2.0 and 3.0).

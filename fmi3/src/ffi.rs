@@ -281,105 +281,33 @@ unsafe fn set<M: CoSimModel, T>(
     }
 }
 
-/// # Safety
-/// FMI 3.0 pointer contract.
-pub unsafe fn get_float64<M: CoSimModel>(
-    c: fmi3Instance,
-    l: LayoutRef,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Float64,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            l,
-            "fmi3GetFloat64",
-            VarType::Real,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, ev, out| i.get_real(ev, out),
-        )
-    }
+/// The getters and setters whose values the shared core takes as they are.
+macro_rules! direct {
+    ($name:ident, $frame:ident, $fname:literal, $ty:ident, $ptr:ty, $method:ident) => {
+        /// # Safety
+        /// FMI 3.0 pointer contract.
+        pub unsafe fn $name<M: CoSimModel>(
+            c: fmi3Instance,
+            l: LayoutRef,
+            vr: *const fmi3ValueReference,
+            nvr: usize,
+            values: $ptr,
+            n_values: usize,
+        ) -> fmi3Status {
+            unsafe {
+                $frame::<M, _>(c, l, $fname, VarType::$ty, vr, nvr, values, n_values, |i, ev, v| {
+                    i.$method(ev, v)
+                })
+            }
+        }
+    };
 }
 
-/// # Safety
-/// FMI 3.0 pointer contract.
-pub unsafe fn set_float64<M: CoSimModel>(
-    c: fmi3Instance,
-    l: LayoutRef,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3Float64,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            l,
-            "fmi3SetFloat64",
-            VarType::Real,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, ev, v| i.set_real(ev, v),
-        )
-    }
-}
-
-/// # Safety
-/// FMI 3.0 pointer contract.
-pub unsafe fn get_int32<M: CoSimModel>(
-    c: fmi3Instance,
-    l: LayoutRef,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            l,
-            "fmi3GetInt32",
-            VarType::Integer,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, ev, out| i.get_integer(ev, out),
-        )
-    }
-}
-
-/// # Safety
-/// FMI 3.0 pointer contract.
-pub unsafe fn set_int32<M: CoSimModel>(
-    c: fmi3Instance,
-    l: LayoutRef,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            l,
-            "fmi3SetInt32",
-            VarType::Integer,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, ev, v| i.set_integer(ev, v),
-        )
-    }
-}
+direct!(get_float64, get, "fmi3GetFloat64", Real, *mut fmi3Float64, get_real);
+direct!(set_float64, set, "fmi3SetFloat64", Real, *const fmi3Float64, set_real);
+direct!(get_int32, get, "fmi3GetInt32", Integer, *mut fmi3Int32, get_integer);
+direct!(set_int32, set, "fmi3SetInt32", Integer, *const fmi3Int32, set_integer);
+direct!(get_string, get, "fmi3GetString", String, *mut fmi3String, get_string);
 
 /// # Safety
 /// FMI 3.0 pointer contract.
@@ -439,31 +367,6 @@ pub unsafe fn set_boolean<M: CoSimModel>(
                 let ints: Vec<i32> = v.iter().map(|&b| i32::from(b)).collect();
                 i.set_boolean(ev, &ints)
             },
-        )
-    }
-}
-
-/// # Safety
-/// FMI 3.0 pointer contract.
-pub unsafe fn get_string<M: CoSimModel>(
-    c: fmi3Instance,
-    l: LayoutRef,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3String,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            l,
-            "fmi3GetString",
-            VarType::String,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, ev, out| i.get_string(ev, out),
         )
     }
 }

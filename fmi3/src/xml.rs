@@ -112,23 +112,13 @@ fn initial_dependencies(l: &Layout, e: &[Variable]) -> String {
 fn write_xml(info: &ModelInfo, l: &Layout, token: &str) -> io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let mut root = w
+    let root = w
         .create_element("fmiModelDescription")
-        .with_attribute(("fmiVersion", "3.0"))
-        .with_attribute(("modelName", info.model_name))
-        .with_attribute(("instantiationToken", token));
-    if !info.description.is_empty() {
-        root = root.with_attribute(("description", info.description));
-    }
-    if !info.author.is_empty() {
-        root = root.with_attribute(("author", info.author));
-    }
-    if !info.version.is_empty() {
-        root = root.with_attribute(("version", info.version));
-    }
-    root = root
-        .with_attribute(("generationTool", info.generation_tool))
-        .with_attribute(("variableNamingConvention", "structured"));
+        .with_attributes(fmi2::xml::root_attributes(
+            info,
+            "3.0",
+            ("instantiationToken", token),
+        ));
     root.write_inner_content(|w| {
         let mut cs = w
             .create_element("CoSimulation")
