@@ -295,19 +295,62 @@ macro_rules! direct {
             n_values: usize,
         ) -> fmi3Status {
             unsafe {
-                $frame::<M, _>(c, l, $fname, VarType::$ty, vr, nvr, values, n_values, |i, ev, v| {
-                    i.$method(ev, v)
-                })
+                $frame::<M, _>(
+                    c,
+                    l,
+                    $fname,
+                    VarType::$ty,
+                    vr,
+                    nvr,
+                    values,
+                    n_values,
+                    |i, ev, v| i.$method(ev, v),
+                )
             }
         }
     };
 }
 
-direct!(get_float64, get, "fmi3GetFloat64", Real, *mut fmi3Float64, get_real);
-direct!(set_float64, set, "fmi3SetFloat64", Real, *const fmi3Float64, set_real);
-direct!(get_int32, get, "fmi3GetInt32", Integer, *mut fmi3Int32, get_integer);
-direct!(set_int32, set, "fmi3SetInt32", Integer, *const fmi3Int32, set_integer);
-direct!(get_string, get, "fmi3GetString", String, *mut fmi3String, get_string);
+direct!(
+    get_float64,
+    get,
+    "fmi3GetFloat64",
+    Real,
+    *mut fmi3Float64,
+    get_real
+);
+direct!(
+    set_float64,
+    set,
+    "fmi3SetFloat64",
+    Real,
+    *const fmi3Float64,
+    set_real
+);
+direct!(
+    get_int32,
+    get,
+    "fmi3GetInt32",
+    Integer,
+    *mut fmi3Int32,
+    get_integer
+);
+direct!(
+    set_int32,
+    set,
+    "fmi3SetInt32",
+    Integer,
+    *const fmi3Int32,
+    set_integer
+);
+direct!(
+    get_string,
+    get,
+    "fmi3GetString",
+    String,
+    *mut fmi3String,
+    get_string
+);
 
 /// # Safety
 /// FMI 3.0 pointer contract.
