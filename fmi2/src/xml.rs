@@ -133,26 +133,11 @@ fn write_xml(info: &ModelInfo, vars: &[Variable], guid: &str) -> io::Result<Stri
         .with_attributes(root_attributes(info, "2.0", ("guid", guid)))
         .with_attribute(("numberOfEventIndicators", "0"));
     root.write_inner_content(|w| {
-        let mut cs = w
-            .create_element("CoSimulation")
-            .with_attribute(("modelIdentifier", info.model_identifier));
-        for (k, v) in CAPABILITIES {
-            cs = cs.with_attribute((k, v));
-        }
-        cs.write_empty()?;
+        write_co_simulation(w, info, &CAPABILITIES)?;
 
         write_unit_definitions(w, vars)?;
 
-        w.create_element("LogCategories").write_inner_content(|w| {
-            for (c, d) in CATEGORIES.iter().chain(core::iter::once(&LOG_ALL)) {
-                let name = c.to_str().map_err(io::Error::other)?;
-                w.create_element("Category")
-                    .with_attribute(("name", name))
-                    .with_attribute(("description", *d))
-                    .write_empty()?;
-            }
-            Ok(())
-        })?;
+        write_log_categories(w, "fmi2")?;
 
         write_default_experiment(w, info)?;
 
@@ -227,6 +212,36 @@ pub fn root_attributes<'a>(
     a.push(("generationTool", info.generation_tool));
     a.push(("variableNamingConvention", "structured"));
     a
+}
+
+/// `<CoSimulation modelIdentifier=… capability…/>` (the flags differ between the standards).
+pub fn write_co_simulation(
+    w: &mut Writer<Vec<u8>>,
+    info: &ModelInfo,
+    capabilities: &[(&str, &str)],
+) -> io::Result<()> {
+    w.create_element("CoSimulation")
+        .with_attribute(("modelIdentifier", info.model_identifier))
+        .with_attributes(capabilities.iter().copied())
+        .write_empty()?;
+    Ok(())
+}
+
+/// `<LogCategories>`, the status names in the descriptions with the prefix of the standard
+/// (`fmi2` or `fmi3`: "calls that return fmi3Error").
+pub fn write_log_categories(w: &mut Writer<Vec<u8>>, prefix: &str) -> io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (c, d) in CATEGORIES.iter().chain(core::iter::once(&LOG_ALL)) {
+            let name = c.to_str().map_err(io::Error::other)?;
+            let d = d.replace("fmi2", prefix);
+            w.create_element("Category")
+                .with_attribute(("name", name))
+                .with_attribute(("description", d.as_str()))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
 }
 
 /// `<UnitDefinitions>` of the units the table uses (the same element in FMI 2.0 and 3.0).

@@ -9,7 +9,6 @@
 
 use crate::layout::{Layout, Var3, layout_of, type_name};
 use fmi2::guid::guid;
-use fmi2::logging::{CATEGORIES, LOG_ALL};
 use fmi2::model::ModelInfo;
 use fmi2::table::{self, Causality, Start, TableError, VarType, Variable};
 use fmi2::xml::fmt_f64;
@@ -120,25 +119,9 @@ fn write_xml(info: &ModelInfo, l: &Layout, token: &str) -> io::Result<String> {
             ("instantiationToken", token),
         ));
     root.write_inner_content(|w| {
-        let mut cs = w
-            .create_element("CoSimulation")
-            .with_attribute(("modelIdentifier", info.model_identifier));
-        for (k, v) in CAPABILITIES {
-            cs = cs.with_attribute((k, v));
-        }
-        cs.write_empty()?;
+        fmi2::xml::write_co_simulation(w, info, &CAPABILITIES)?;
         fmi2::xml::write_unit_definitions(w, l.table)?;
-        w.create_element("LogCategories").write_inner_content(|w| {
-            for (c, d) in CATEGORIES.iter().chain(core::iter::once(&LOG_ALL)) {
-                let name = c.to_str().map_err(io::Error::other)?;
-                let d = d.replace("fmi2", "fmi3");
-                w.create_element("Category")
-                    .with_attribute(("name", name))
-                    .with_attribute(("description", d.as_str()))
-                    .write_empty()?;
-            }
-            Ok(())
-        })?;
+        fmi2::xml::write_log_categories(w, "fmi3")?;
         fmi2::xml::write_default_experiment(w, info)?;
         w.create_element("ModelVariables")
             .write_inner_content(|w| {
