@@ -92,7 +92,8 @@ pub fn model_description(info: &ModelInfo, vars: &[Variable]) -> Result<String, 
     })
 }
 
-fn check_info(info: &ModelInfo) -> Result<(), TableError> {
+/// The checks of `ModelInfo` both standards' XML generators make.
+pub fn check_info(info: &ModelInfo) -> Result<(), TableError> {
     let mut p = Vec::new();
     let id = info.model_identifier;
     let ok_id = !id.is_empty()
@@ -127,82 +128,18 @@ fn check_info(info: &ModelInfo) -> Result<(), TableError> {
 fn write_xml(info: &ModelInfo, vars: &[Variable], guid: &str) -> io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let mut root = w
+    let root = w
         .create_element("fmiModelDescription")
-        .with_attribute(("fmiVersion", "2.0"))
-        .with_attribute(("modelName", info.model_name))
-        .with_attribute(("guid", guid));
-    if !info.description.is_empty() {
-        root = root.with_attribute(("description", info.description));
-    }
-    if !info.author.is_empty() {
-        root = root.with_attribute(("author", info.author));
-    }
-    if !info.version.is_empty() {
-        root = root.with_attribute(("version", info.version));
-    }
-    root = root
-        .with_attribute(("generationTool", info.generation_tool))
-        .with_attribute(("variableNamingConvention", "structured"))
+        .with_attributes(root_attributes(info, "2.0", ("guid", guid)))
         .with_attribute(("numberOfEventIndicators", "0"));
     root.write_inner_content(|w| {
-        let mut cs = w
-            .create_element("CoSimulation")
-            .with_attribute(("modelIdentifier", info.model_identifier));
-        for (k, v) in CAPABILITIES {
-            cs = cs.with_attribute((k, v));
-        }
-        cs.write_empty()?;
+        write_co_simulation(w, info, &CAPABILITIES)?;
 
-        let units = used_units(vars);
-        if !units.is_empty() {
-            w.create_element("UnitDefinitions")
-                .write_inner_content(|w| {
-                    for u in &units {
-                        let b = units::parse(u).map_err(io::Error::other)?;
-                        let mut attrs: Vec<(&str, String)> = b
-                            .exponents()
-                            .iter()
-                            .filter(|(_, e)| *e != 0)
-                            .map(|(n, e)| (*n, e.to_string()))
-                            .collect();
-                        if b.factor != 1.0 {
-                            attrs.push(("factor", fmt_f64(b.factor)));
-                        }
-                        w.create_element("Unit")
-                            .with_attribute(("name", *u))
-                            .write_inner_content(|w| {
-                                w.create_element("BaseUnit")
-                                    .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
-                                    .write_empty()?;
-                                Ok(())
-                            })?;
-                    }
-                    Ok(())
-                })?;
-        }
+        write_unit_definitions(w, vars)?;
 
-        w.create_element("LogCategories").write_inner_content(|w| {
-            for (c, d) in CATEGORIES.iter().chain(core::iter::once(&LOG_ALL)) {
-                let name = c.to_str().map_err(io::Error::other)?;
-                w.create_element("Category")
-                    .with_attribute(("name", name))
-                    .with_attribute(("description", *d))
-                    .write_empty()?;
-            }
-            Ok(())
-        })?;
+        write_log_categories(w, "fmi2")?;
 
-        let d = info.default_experiment;
-        let mut de = w
-            .create_element("DefaultExperiment")
-            .with_attribute(("startTime", fmt_f64(d.start_time).as_str()))
-            .with_attribute(("stopTime", fmt_f64(d.stop_time).as_str()));
-        if let Some(t) = d.tolerance {
-            de = de.with_attribute(("tolerance", fmt_f64(t).as_str()));
-        }
-        de.with_attribute(("stepSize", fmt_f64(d.step_size).as_str()))
-            .write_empty()?;
+        write_default_experiment(w, info)?;
 
         w.create_element("ModelVariables")
             .write_inner_content(|w| {
@@ -248,6 +185,110 @@ fn write_xml(info: &ModelInfo, vars: &[Variable], guid: &str) -> io::Result<Stri
     let mut s = String::from_utf8(w.into_inner()).map_err(io::Error::other)?;
     s.push('\n');
     Ok(s)
+}
+
+/// The attributes of `<fmiModelDescription>` both standards write, in this order:
+/// `fmiVersion`, `modelName`, the GUID / instantiation token, the optional `description`,
+/// `author` and `version`, `generationTool`, `variableNamingConvention`.
+pub fn root_attributes<'a>(
+    info: &'a ModelInfo,
+    fmi_version: &'a str,
+    token: (&'a str, &'a str),
+) -> Vec<(&'a str, &'a str)> {
+    let mut a = vec![
+        ("fmiVersion", fmi_version),
+        ("modelName", info.model_name),
+        token,
+    ];
+    for (k, v) in [
+        ("description", info.description),
+        ("author", info.author),
+        ("version", info.version),
+    ] {
+        if !v.is_empty() {
+            a.push((k, v));
+        }
+    }
+    a.push(("generationTool", info.generation_tool));
+    a.push(("variableNamingConvention", "structured"));
+    a
+}
+
+/// `<CoSimulation modelIdentifier=… capability…/>` (the flags differ between the standards).
+pub fn write_co_simulation(
+    w: &mut Writer<Vec<u8>>,
+    info: &ModelInfo,
+    capabilities: &[(&str, &str)],
+) -> io::Result<()> {
+    w.create_element("CoSimulation")
+        .with_attribute(("modelIdentifier", info.model_identifier))
+        .with_attributes(capabilities.iter().copied())
+        .write_empty()?;
+    Ok(())
+}
+
+/// `<LogCategories>`, the status names in the descriptions with the prefix of the standard
+/// (`fmi2` or `fmi3`: "calls that return fmi3Error").
+pub fn write_log_categories(w: &mut Writer<Vec<u8>>, prefix: &str) -> io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (c, d) in CATEGORIES.iter().chain(core::iter::once(&LOG_ALL)) {
+            let name = c.to_str().map_err(io::Error::other)?;
+            let d = d.replace("fmi2", prefix);
+            w.create_element("Category")
+                .with_attribute(("name", name))
+                .with_attribute(("description", d.as_str()))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// `<UnitDefinitions>` of the units the table uses (the same element in FMI 2.0 and 3.0).
+pub fn write_unit_definitions(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> io::Result<()> {
+    let units = used_units(vars);
+    if !units.is_empty() {
+        w.create_element("UnitDefinitions")
+            .write_inner_content(|w| {
+                for u in &units {
+                    let b = units::parse(u).map_err(io::Error::other)?;
+                    let mut attrs: Vec<(&str, String)> = b
+                        .exponents()
+                        .iter()
+                        .filter(|(_, e)| *e != 0)
+                        .map(|(n, e)| (*n, e.to_string()))
+                        .collect();
+                    if b.factor != 1.0 {
+                        attrs.push(("factor", fmt_f64(b.factor)));
+                    }
+                    w.create_element("Unit")
+                        .with_attribute(("name", *u))
+                        .write_inner_content(|w| {
+                            w.create_element("BaseUnit")
+                                .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
+                                .write_empty()?;
+                            Ok(())
+                        })?;
+                }
+                Ok(())
+            })?;
+    }
+    Ok(())
+}
+
+/// `<DefaultExperiment>` (the same element in FMI 2.0 and 3.0).
+pub fn write_default_experiment(w: &mut Writer<Vec<u8>>, info: &ModelInfo) -> io::Result<()> {
+    let d = info.default_experiment;
+    let mut de = w
+        .create_element("DefaultExperiment")
+        .with_attribute(("startTime", fmt_f64(d.start_time).as_str()))
+        .with_attribute(("stopTime", fmt_f64(d.stop_time).as_str()));
+    if let Some(t) = d.tolerance {
+        de = de.with_attribute(("tolerance", fmt_f64(t).as_str()));
+    }
+    de.with_attribute(("stepSize", fmt_f64(d.step_size).as_str()))
+        .write_empty()?;
+    Ok(())
 }
 
 fn unknown(w: &mut Writer<Vec<u8>>, vars: &[Variable], v: &Variable, deps: &str) -> io::Result<()> {

@@ -5,6 +5,11 @@
 //! `fmi2::package`, then writes the SSP of the closed loop, `target/fmu/octoftc.ssp`
 //! (`ssp.rs`). `--platform linux64` is the quick Linux-only build of the edit–test loop.
 //!
+//! FMI 3.0: the same cdylibs also export the FMI 3.0 ABI (`fmi3::export_fmi3!`) and are
+//! packaged again as `target/fmu/fmi3/<id>.fmu` (`binaries/<tuple>/<id>.<so|dll>`, FMI 3.0's
+//! platform tuples: `x86_64-linux`, `x86_64-windows`), checked against
+//! `modelDescription/fmi3/<id>.xml`.
+//!
 //! The modelDescription.xml of each archive is read out of the host's built binary itself
 //! (`fmi2rs_get_text`, docs/fmi.md); every platform's binary is built from the same sources.
 //! It must equal the committed copy under `modelDescription/`; with
@@ -50,6 +55,32 @@ pub fn target_dir(root: &Path) -> PathBuf {
         Some(dir) => root.join(dir),
         None => root.join("target"),
     }
+}
+
+/// The committed FMI 3.0 modelDescription.xml of a model.
+pub fn committed_fmi3_model_description(root: &Path, model_identifier: &str) -> PathBuf {
+    root.join("modelDescription")
+        .join("fmi3")
+        .join(format!("{model_identifier}.xml"))
+}
+
+/// Compare `xml` with the committed copy, or rewrite the copy (atomically) when updating.
+fn check_committed(committed: &Path, xml: &str, update: bool, package: &str) -> Result<()> {
+    if update {
+        std::fs::create_dir_all(committed.parent().expect("has a parent"))?;
+        ftc::gains::write_atomic(committed, xml.as_bytes())?;
+        println!("updated {}", committed.display());
+    } else {
+        let current = std::fs::read_to_string(committed).unwrap_or_default();
+        if current != xml {
+            bail!(
+                "{} differs from the modelDescription.xml the {package} binary generates; \
+                 run `cargo xtask fmus --update-model-descriptions`, review the diff and commit it",
+                committed.display(),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The committed modelDescription.xml of a model.
@@ -146,22 +177,20 @@ pub fn run(
                 fmu.model_identifier
             );
         }
-        let committed = committed_model_description(root, fmu.model_identifier);
-        if update_model_descriptions {
-            std::fs::create_dir_all(committed.parent().expect("has a parent"))?;
-            ftc::gains::write_atomic(&committed, texts.model_description_xml.as_bytes())?;
-            println!("updated {}", committed.display());
-        } else {
-            let current = std::fs::read_to_string(&committed).unwrap_or_default();
-            if current != texts.model_description_xml {
-                bail!(
-                    "{} differs from the modelDescription.xml the {} binary generates; \
-                     run `cargo xtask fmus --update-model-descriptions`, review the diff and commit it",
-                    committed.display(),
-                    fmu.package
-                );
-            }
-        }
+        check_committed(
+            &committed_model_description(root, fmu.model_identifier),
+            &texts.model_description_xml,
+            update_model_descriptions,
+            fmu.package,
+        )?;
+        let fmi3_texts = fmi2::package::read_binary_texts_via(&host_binary, "fmi3rs_get_text")
+            .with_context(|| format!("reading the FMI 3.0 texts of {}", host_binary.display()))?;
+        check_committed(
+            &committed_fmi3_model_description(root, fmu.model_identifier),
+            &fmi3_texts.model_description_xml,
+            update_model_descriptions,
+            fmu.package,
+        )?;
         let resources: Vec<(String, PathBuf)> = fmu
             .resources
             .iter()
@@ -187,6 +216,29 @@ pub fn run(
             texts.guid
         );
         written.push(out);
+        // FMI 3.0: the same stripped binaries under FMI 3.0's platform tuples, the host's
+        // first (the packager reads the XML out of it).
+        let mut shipped3: Vec<(String, PathBuf)> = shipped
+            .iter()
+            .zip(platforms)
+            .map(|(b, p)| (p.fmi3_folder.to_string(), b.path.clone()))
+            .collect();
+        shipped3.sort_by_key(|(tuple, _)| *tuple != host.fmi3_folder);
+        let out3 = out_dir
+            .join("fmi3")
+            .join(format!("{}.fmu", fmu.model_identifier));
+        let t3 = fmi3::package::package_binaries(&shipped3, &resources, &prose, &out3)
+            .with_context(|| format!("packaging {}", out3.display()))?;
+        println!(
+            "wrote {} ({}; instantiationToken {})",
+            out3.display(),
+            shipped3
+                .iter()
+                .map(|(t, _)| t.as_str())
+                .collect::<Vec<_>>()
+                .join(" + "),
+            t3.guid
+        );
     }
     let ssp = out_dir.join("octoftc.ssp");
     crate::ssp::write(&written[0], &written[1], &ssp)?;

@@ -13,6 +13,8 @@ use anyhow::{Result, bail};
 pub struct Platform {
     /// The FMI 2.0 folder name (`linux64`, `win64`, `darwin64`).
     pub fmi2_folder: &'static str,
+    /// The FMI 3.0 platform tuple (`x86_64-linux`, `x86_64-windows`, `aarch64-darwin`).
+    pub fmi3_folder: &'static str,
     /// What the shared library of crate library `name` is called on this platform.
     library_style: LibraryStyle,
     /// The Rust target triple cross builds use; `None` for a platform only built natively.
@@ -31,6 +33,7 @@ enum LibraryStyle {
 
 pub const LINUX64: Platform = Platform {
     fmi2_folder: "linux64",
+    fmi3_folder: "x86_64-linux",
     library_style: LibraryStyle::Elf,
     cross_target: None,
 };
@@ -41,12 +44,18 @@ pub const LINUX64: Platform = Platform {
 /// could not be tested here (docs/fmi.md, "Platforms").
 pub const WIN64: Platform = Platform {
     fmi2_folder: "win64",
+    fmi3_folder: "x86_64-windows",
     library_style: LibraryStyle::Pe,
     cross_target: Some("x86_64-win7-windows-gnu"),
 };
 
 pub const DARWIN64: Platform = Platform {
     fmi2_folder: "darwin64",
+    fmi3_folder: if cfg!(target_arch = "aarch64") {
+        "aarch64-darwin"
+    } else {
+        "x86_64-darwin"
+    },
     library_style: LibraryStyle::MachO,
     cross_target: None,
 };
