@@ -12,7 +12,7 @@ pub type Wrench = SVector<f64, 4>;
 pub type PerRotor = SVector<f64, ROTORS>;
 
 /// Which rotor map the plant uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Geometry {
     /// B_Ω exactly as printed in (49): rotor pairs on the ±x and ±y arms.
@@ -23,6 +23,9 @@ pub enum Geometry {
 }
 
 impl Geometry {
+    /// Every geometry, in code order.
+    pub const ALL: [Geometry; 2] = [Geometry::Printed, Geometry::Star45];
+
     /// The name used in files and reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -39,6 +42,15 @@ impl Geometry {
         }
     }
 
+    /// What a `geometry` value may be, for error messages.
+    pub const EXPECTED: &'static str =
+        "a geometry code 0 (printed) or 1 (star45), or one of the names printed, star45";
+
+    /// Inverse of [`Geometry::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|g| g.name() == name)
+    }
+
     /// Inverse of [`Geometry::code`].
     pub fn from_code(code: i32) -> Option<Self> {
         match code {
@@ -46,6 +58,23 @@ impl Geometry {
             1 => Some(Geometry::Star45),
             _ => None,
         }
+    }
+}
+
+/// A geometry is written by its name and read from its name or its FMU code.
+impl<'de> Deserialize<'de> for Geometry {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Given {
+            Code(i64),
+            Name(String),
+        }
+        let parsed = match Given::deserialize(deserializer)? {
+            Given::Code(c) => i32::try_from(c).ok().and_then(Geometry::from_code),
+            Given::Name(n) => Geometry::from_name(&n),
+        };
+        parsed.ok_or_else(|| serde::de::Error::custom(format!("expected {}", Geometry::EXPECTED)))
     }
 }
 

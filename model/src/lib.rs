@@ -6,7 +6,7 @@
 //!
 //! Module map:
 //! - [`params`]: physical parameters, their defaults (stand-ins for the paper's missing Table 2),
-//!   validation, the TOML plant file and the parameter hash that ties a gains file to a plant;
+//!   validation, the TOML plant file (any subset of the plant FMU's parameter names) and the parameter hash that ties a gains file to a plant;
 //! - [`geometry`]: the rotor map B_Ω of (49) (as printed, or the true 45° star), Ω_d of (45) and the
 //!   pseudo-inverse allocation with clamping;
 //! - [`dynamics`]: the 12-state right-hand side of (44);
@@ -15,12 +15,14 @@
 //! - [`plant`]: the plant as a sampled system (inputs held over a step, outputs at the grid);
 //! - [`authority`]: the available-control-authority index of a (possibly damaged) rotor set;
 //! - [`snapshot`]: a pointer-free byte format for saving and restoring states;
+//! - [`names`]: nearest-name suggestions for unknown parameter names;
 //! - [`time`]: the one tolerance used to compare times.
 
 pub mod authority;
 pub mod dynamics;
 pub mod faults;
 pub mod geometry;
+pub mod names;
 pub mod params;
 pub mod plant;
 pub mod rk4;

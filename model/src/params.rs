@@ -87,9 +87,57 @@ pub enum ParamError {
         "plant parameters b = {b}, d = {d}, l = {l} give a rotor map B_Ω that is singular in floating point (B_Ω B_Ωᵀ cannot be inverted, or its inverse is not finite)"
     )]
     RotorMap { b: f64, d: f64, l: f64 },
-    /// The file could not be read or parsed (unknown field, missing field, wrong type…).
+    /// A name that is not a plant parameter.
+    #[error("unknown plant parameter `{name}`{}", nearest.map(|n| format!(" (did you mean `{n}`?)")).unwrap_or_default())]
+    Unknown {
+        name: String,
+        nearest: Option<&'static str>,
+    },
+    /// A value of the wrong kind for its field.
+    #[error("plant parameter `{field}`: expected {expected}, found {found}")]
+    WrongType {
+        field: &'static str,
+        expected: &'static str,
+        found: String,
+    },
+    /// The file could not be read or parsed, or one of its fields is wrong.
     #[error("plant file {path}: {message}")]
     File { path: String, message: String },
+}
+
+/// A value given for a plant parameter: a number, or (for `geometry` only) a name.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FieldValue<'a> {
+    Number(f64),
+    Name(&'a str),
+}
+
+/// The plant parameters by their file/FMU names: what a plant file, `--set` and the FMUs accept.
+pub const FIELDS: [&str; 12] = [
+    "m",
+    "g",
+    "Ixx",
+    "Iyy",
+    "Izz",
+    "Jr",
+    "b",
+    "d",
+    "l",
+    "Omega_max",
+    "tau_motor",
+    "geometry",
+];
+
+/// `name` as one of [`FIELDS`], or the error naming the nearest one.
+fn field_name(name: &str) -> Result<&'static str, ParamError> {
+    FIELDS
+        .iter()
+        .find(|f| **f == name)
+        .copied()
+        .ok_or_else(|| ParamError::Unknown {
+            name: name.to_string(),
+            nearest: crate::names::nearest(name, &FIELDS),
+        })
 }
 
 /// The coefficients c1…c8 of (44).
@@ -167,28 +215,97 @@ impl PlantParams {
         Ok(())
     }
 
-    /// Reads and validates a TOML plant file. Unknown fields are rejected by name.
+    /// Reads and validates a TOML plant file: any subset of [`FIELDS`], the rest SPEC §2's
+    /// defaults; an unknown name is refused with the nearest valid one.
     pub fn from_toml_file(path: &Path) -> Result<Self, ParamError> {
         let file_error = |message: String| ParamError::File {
             path: path.display().to_string(),
             message,
         };
         let text = std::fs::read_to_string(path).map_err(|e| file_error(e.to_string()))?;
-        let params = Self::from_toml_str(&text).map_err(|e| match e {
+        Self::from_toml_str(&text).map_err(|e| match e {
             ParamError::File { message, .. } => file_error(message),
-            other => other,
-        })?;
-        Ok(params)
+            other => file_error(other.to_string()),
+        })
     }
 
-    /// Parses and validates TOML text.
+    /// Parses and validates the TOML text of a plant file (see [`PlantParams::from_toml_file`]).
     pub fn from_toml_str(text: &str) -> Result<Self, ParamError> {
-        let params: Self = toml::from_str(text).map_err(|e| ParamError::File {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| ParamError::File {
             path: "<string>".into(),
             message: e.message().to_string(),
         })?;
+        let mut params = Self::default();
+        for (name, value) in &table {
+            let value = match value {
+                toml::Value::Float(v) => FieldValue::Number(*v),
+                toml::Value::Integer(v) => FieldValue::Number(*v as f64),
+                toml::Value::String(v) => FieldValue::Name(v),
+                other => {
+                    return Err(ParamError::WrongType {
+                        field: field_name(name)?,
+                        expected: "a number (or, for `geometry`, a name)",
+                        found: format!("a {}", other.type_str()),
+                    });
+                }
+            };
+            params.set(name, value)?;
+        }
         params.validate()?;
         Ok(params)
+    }
+
+    /// Sets the parameter `name` (a name of [`FIELDS`]); `geometry` takes the FMU's integer
+    /// code or its name. Does not validate the result (see [`PlantParams::validate`]).
+    pub fn set(&mut self, name: &str, value: FieldValue<'_>) -> Result<(), ParamError> {
+        let field = field_name(name)?;
+        if field == "geometry" {
+            self.geometry = match value {
+                FieldValue::Name(n) => Geometry::from_name(n),
+                FieldValue::Number(v) if v.fract() == 0.0 && v.abs() < 1e9 => {
+                    Geometry::from_code(v as i32)
+                }
+                FieldValue::Number(_) => None,
+            }
+            .ok_or_else(|| ParamError::WrongType {
+                field,
+                expected: Geometry::EXPECTED,
+                found: match value {
+                    FieldValue::Name(n) => format!("`{n}`"),
+                    FieldValue::Number(v) => v.to_string(),
+                },
+            })?;
+            return Ok(());
+        }
+        let FieldValue::Number(v) = value else {
+            return Err(ParamError::WrongType {
+                field,
+                expected: "a number",
+                found: "a string".into(),
+            });
+        };
+        let slot = match field {
+            "m" => &mut self.m,
+            "g" => &mut self.g,
+            "Ixx" => &mut self.ixx,
+            "Iyy" => &mut self.iyy,
+            "Izz" => &mut self.izz,
+            "Jr" => &mut self.jr,
+            "b" => &mut self.b,
+            "d" => &mut self.d,
+            "l" => &mut self.l,
+            "Omega_max" => &mut self.omega_max,
+            "tau_motor" => &mut self.tau_motor,
+            _ => unreachable!("every name of FIELDS is handled"),
+        };
+        *slot = v;
+        Ok(())
+    }
+
+    /// The TOML plant file of these parameters (every field; [`PlantParams::from_toml_str`]
+    /// reads it back to the same bits).
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("plant parameters serialise to TOML")
     }
 
     /// Rotor speed at which eight equal rotors carry the weight: √(m g / (8 b)).
@@ -324,6 +441,85 @@ mod tests {
         text.push_str("mass = 2.0\n");
         let err = PlantParams::from_toml_str(&text).unwrap_err().to_string();
         assert!(err.contains("mass"), "{err}");
+    }
+
+    #[test]
+    fn a_partial_file_takes_spec_defaults_for_the_rest() {
+        let p = PlantParams::from_toml_str("m = 2.5\nl = 0.5\nIxx = 0.08\nIyy = 0.08\nIzz = 0.15\n")
+            .unwrap();
+        let expected = PlantParams {
+            m: 2.5,
+            l: 0.5,
+            ixx: 0.08,
+            iyy: 0.08,
+            izz: 0.15,
+            ..Default::default()
+        };
+        assert_eq!(p, expected);
+        assert_eq!(PlantParams::from_toml_str("").unwrap(), PlantParams::default());
+    }
+
+    #[test]
+    fn an_unknown_name_is_refused_with_the_nearest_valid_one() {
+        let err = PlantParams::from_toml_str("m = 2.0\nomega_mx = 900\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("`omega_mx`") && err.contains("did you mean `Omega_max`"),
+            "{err}"
+        );
+        let err = PlantParams::default()
+            .set("ixx", FieldValue::Number(1.0))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("did you mean `Ixx`"), "{err}");
+    }
+
+    #[test]
+    fn a_value_of_the_wrong_type_is_refused_naming_the_field() {
+        for (text, field) in [
+            ("m = \"heavy\"\n", "`m`"),
+            ("Ixx = [0.1]\n", "`Ixx`"),
+            ("geometry = \"hexagon\"\n", "`geometry`"),
+            ("geometry = 7\n", "`geometry`"),
+            ("geometry = 0.5\n", "`geometry`"),
+        ] {
+            let err = PlantParams::from_toml_str(text).unwrap_err().to_string();
+            assert!(err.contains(field), "{text}: {err}");
+        }
+    }
+
+    #[test]
+    fn geometry_takes_the_fmu_code_or_the_name() {
+        for g in Geometry::ALL {
+            let by_code = PlantParams::from_toml_str(&format!("geometry = {}\n", g.code())).unwrap();
+            let by_name =
+                PlantParams::from_toml_str(&format!("geometry = \"{}\"\n", g.name())).unwrap();
+            assert_eq!(by_code.geometry, g);
+            assert_eq!(by_name.geometry, g);
+        }
+    }
+
+    #[test]
+    fn a_written_plant_file_reads_back_to_the_same_bits() {
+        let p = PlantParams {
+            m: 2.0 / 3.0,
+            geometry: Geometry::Star45,
+            tau_motor: 0.02,
+            ..Default::default()
+        };
+        assert_eq!(PlantParams::from_toml_str(&p.to_toml_string()).unwrap(), p);
+    }
+
+    #[test]
+    fn a_file_with_a_negative_mass_is_refused_by_name() {
+        let dir = std::env::temp_dir().join(format!("octorotor-params-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("plant.toml");
+        std::fs::write(&path, "m = -1.0\n").unwrap();
+        let err = PlantParams::from_toml_file(&path).unwrap_err().to_string();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(err.contains("plant.toml") && err.contains("`m`"), "{err}");
     }
 
     #[test]

@@ -5,6 +5,8 @@
 //! - [`analysis`]: the structural facts that decide whether a fault can be estimated at all;
 //! - [`lmis`]: the corrected LMIs of SPEC §5 and §7 as `lmi` models;
 //! - [`design`]: `synth design` — the solves, in order, and the gains file they produce;
+//! - [`family`]: the airframe family `synth design` works on at its defaults, and a seeded
+//!   sampler of it;
 //! - [`paper`]: `synth check-paper` — the paper's (9), (9) with (10) or (23), and (26) as printed;
 //! - [`certify`]: `synth verify` — every LMI re-assembled numerically from a gains file, margins
 //!   recomputed, closed-loop and observer eigenvalues checked (left half plane, RK4 region).
@@ -12,6 +14,7 @@
 pub mod analysis;
 pub mod certify;
 pub mod design;
+pub mod family;
 pub mod lipschitz;
 pub mod lmis;
 pub mod paper;
