@@ -733,7 +733,7 @@ impl<'a> Dynamic<'a> {
             y: *y,
             reference: *reference,
             att_cmd,
-            observer: self.observer_inputs(y, u_p, geometry::residual_speed(&omega_cmd)),
+            observer: self.observer_inputs(y, u_p, ctx.map.residual_speed(&omega_cmd)),
             u_linear,
             ftc1_nu,
         };
@@ -754,7 +754,7 @@ impl<'a> Dynamic<'a> {
         let c = &ctx.model.c;
         let (p, q, r) = (y[9], y[10], y[11]);
         // Ω_d of the rotor speeds being applied (the previous command).
-        let omega_d = geometry::residual_speed(&self.outputs.omega_cmd);
+        let omega_d = ctx.map.residual_speed(&self.outputs.omega_cmd);
         let n = [
             0.0,
             c.c1 * q * r - c.c2 * q * omega_d,

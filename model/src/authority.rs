@@ -110,6 +110,27 @@ mod tests {
     }
 
     #[test]
+    fn coaxial_keeps_hover_with_one_dead_rotor_but_not_with_a_dead_arm() {
+        // A dead rotor leaves its arm's other rotor, of the opposite spin: roll and pitch
+        // authority remain on every arm, and yaw is balanced by the other arms (index > 0).
+        // Both rotors of one arm dead: no rotor left to make that arm's roll/pitch moment, and
+        // hover needs the diagonally opposite arm to idle: the index falls to ≤ 0.
+        let p = PlantParams {
+            geometry: Geometry::Coaxial,
+            ..Default::default()
+        };
+        let healthy = available_control_authority(&p, &dead(&[]));
+        for rotor in 0..8 {
+            let one = available_control_authority(&p, &dead(&[rotor]));
+            assert!(one > 0.0 && one < healthy, "rotor {}: {one} (healthy {healthy})", rotor + 1);
+        }
+        for arm in 0..4 {
+            let both = available_control_authority(&p, &dead(&[2 * arm, 2 * arm + 1]));
+            assert!(both <= 1e-12, "arm {}: {both}", arm + 1);
+        }
+    }
+
+    #[test]
     fn complement_is_orthogonal() {
         let a = Vector4::new(1.0, 2.0, 0.5, -1.0);
         let b = Vector4::new(0.0, 1.0, 3.0, 2.0);

@@ -85,7 +85,7 @@ impl RigidBody {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{PerRotor, RotorMap, residual_speed};
+    use crate::geometry::{PerRotor, RotorMap};
 
     #[test]
     fn hover_is_an_equilibrium() {
@@ -97,7 +97,7 @@ mod tests {
         let mut s = State::zeros();
         s[index::Z] = 2.0;
         s[index::PSI] = 0.7; // any yaw is a hover
-        let ds = body.derivative(&s, &wrench, residual_speed(&omega), &Vector3::zeros());
+        let ds = body.derivative(&s, &wrench, map.residual_speed(&omega), &Vector3::zeros());
         assert!(ds.abs().max() < 1e-12, "{ds}");
     }
 

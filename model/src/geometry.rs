@@ -20,17 +20,22 @@ pub enum Geometry {
     Printed,
     /// The true 45° star of the paper's Fig. 2: rotor i at arm angle (i − 1)·45°.
     Star45,
+    /// Coaxial X8: four arms at 45°, 135°, 225°, 315°, an upper rotor (odd number) and a lower
+    /// rotor (even number) of opposite spin on each; rotors 2k−1 and 2k sit on arm k
+    /// (docs/deviations.md).
+    Coaxial,
 }
 
 impl Geometry {
     /// Every geometry, in code order.
-    pub const ALL: [Geometry; 2] = [Geometry::Printed, Geometry::Star45];
+    pub const ALL: [Geometry; 3] = [Geometry::Printed, Geometry::Star45, Geometry::Coaxial];
 
     /// The name used in files and reports.
     pub fn name(self) -> &'static str {
         match self {
             Geometry::Printed => "printed",
             Geometry::Star45 => "star45",
+            Geometry::Coaxial => "coaxial",
         }
     }
 
@@ -39,12 +44,13 @@ impl Geometry {
         match self {
             Geometry::Printed => 0,
             Geometry::Star45 => 1,
+            Geometry::Coaxial => 2,
         }
     }
 
     /// What a `geometry` value may be, for error messages.
     pub const EXPECTED: &'static str =
-        "a geometry code 0 (printed) or 1 (star45), or one of the names printed, star45";
+        "a geometry code 0 (printed), 1 (star45) or 2 (coaxial), or one of the names printed, star45, coaxial";
 
     /// Inverse of [`Geometry::name`].
     pub fn from_name(name: &str) -> Option<Self> {
@@ -56,6 +62,7 @@ impl Geometry {
         match code {
             0 => Some(Geometry::Printed),
             1 => Some(Geometry::Star45),
+            2 => Some(Geometry::Coaxial),
             _ => None,
         }
     }
@@ -81,6 +88,21 @@ impl<'de> Deserialize<'de> for Geometry {
 /// Spin direction of each rotor: the sign pattern shared by the τψ row of (49) and by (45).
 pub const SPIN: [f64; ROTORS] = [-1.0, -1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0];
 
+/// The coaxial X8's spins: upper and lower rotor of each arm turn opposite ways, and the upper
+/// rotors alternate from arm to arm (as a quadrotor X's do), so that every arm can make yaw
+/// torque of either sign.
+pub const COAXIAL_SPIN: [f64; ROTORS] = [-1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0, -1.0];
+
+impl Geometry {
+    /// Spin direction of each rotor (the τψ row of B_Ω and Ω_d of (45)).
+    pub fn spin(self) -> [f64; ROTORS] {
+        match self {
+            Geometry::Printed | Geometry::Star45 => SPIN,
+            Geometry::Coaxial => COAXIAL_SPIN,
+        }
+    }
+}
+
 /// B_Ω, its pseudo-inverse and the speed limit: everything needed to go between rotor speeds and the
 /// wrench.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,6 +113,8 @@ pub struct RotorMap {
     pub pseudo_inverse: SMatrix<f64, ROTORS, 4>,
     /// Ω_max (rad/s).
     pub omega_max: f64,
+    /// Spin direction of each rotor ([`Geometry::spin`]).
+    pub spin: [f64; ROTORS],
 }
 
 impl RotorMap {
@@ -99,10 +123,11 @@ impl RotorMap {
     pub fn try_new(params: &PlantParams) -> Option<Self> {
         let (b, d, l) = (params.b, params.d, params.l);
         let bl = b * l;
+        let spin = params.geometry.spin();
         let mut b_omega = SMatrix::<f64, 4, ROTORS>::zeros();
         for i in 0..ROTORS {
             b_omega[(0, i)] = b;
-            b_omega[(3, i)] = d * SPIN[i];
+            b_omega[(3, i)] = d * spin[i];
         }
         match params.geometry {
             Geometry::Printed => {
@@ -122,6 +147,17 @@ impl RotorMap {
                     b_omega[(2, i)] = bl * angle.cos();
                 }
             }
+            Geometry::Coaxial => {
+                // The star's sign convention, with rotors 2k−1 and 2k on the arm at 45° + (k−1)·90°;
+                // both rotors of an arm act at the same point (no wake interference: the lower
+                // rotor's thrust coefficient is b as well, docs/deviations.md).
+                for i in 0..ROTORS {
+                    let arm = (i / 2) as f64;
+                    let angle = std::f64::consts::FRAC_PI_4 * (1.0 + 2.0 * arm);
+                    b_omega[(1, i)] = -bl * angle.sin();
+                    b_omega[(2, i)] = bl * angle.cos();
+                }
+            }
         }
         let gram = b_omega * b_omega.transpose();
         let pseudo_inverse = b_omega.transpose() * gram.try_inverse()?;
@@ -133,6 +169,7 @@ impl RotorMap {
             b_omega,
             pseudo_inverse,
             omega_max: params.omega_max,
+            spin,
         })
     }
 
@@ -170,9 +207,11 @@ impl RotorMap {
     }
 }
 
-/// Residual rotor speed of (45): Ω_d = Σ SPIN_i Ω_i.
-pub fn residual_speed(omega: &PerRotor) -> f64 {
-    omega.iter().zip(SPIN).map(|(w, s)| s * w).sum()
+impl RotorMap {
+    /// Residual rotor speed of (45): Ω_d = Σ spin_i Ω_i.
+    pub fn residual_speed(&self, omega: &PerRotor) -> f64 {
+        omega.iter().zip(self.spin).map(|(w, s)| s * w).sum()
+    }
 }
 
 /// The wrench `[m (u_z + g), τφ, τθ, τψ]` that realises the inner-loop input u_p = [u_z, τφ, τθ, τψ].
@@ -194,13 +233,13 @@ pub fn inner_input_from_wrench(wrench: &Wrench, params: &PlantParams) -> SVector
 mod tests {
     use super::*;
 
-    fn maps() -> [RotorMap; 2] {
-        let printed = PlantParams::default();
-        let star = PlantParams {
-            geometry: Geometry::Star45,
-            ..printed
-        };
-        [RotorMap::new(&printed), RotorMap::new(&star)]
+    fn maps() -> [RotorMap; 3] {
+        Geometry::ALL.map(|geometry| {
+            RotorMap::new(&PlantParams {
+                geometry,
+                ..Default::default()
+            })
+        })
     }
 
     #[test]
@@ -275,8 +314,55 @@ mod tests {
     fn residual_speed_follows_equation_45() {
         let omega = PerRotor::from_column_slice(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
         assert_eq!(
-            residual_speed(&omega),
+            RotorMap::new(&PlantParams::default()).residual_speed(&omega),
             -1.0 - 2.0 + 3.0 + 4.0 - 5.0 - 6.0 + 7.0 + 8.0
         );
+        let coaxial = RotorMap::new(&PlantParams {
+            geometry: Geometry::Coaxial,
+            ..Default::default()
+        });
+        assert_eq!(
+            coaxial.residual_speed(&omega),
+            -1.0 + 2.0 + 3.0 - 4.0 - 5.0 + 6.0 + 7.0 - 8.0
+        );
+    }
+
+    #[test]
+    fn coaxial_rotor_pairs_share_an_arm_and_spin_opposite_ways() {
+        let p = PlantParams {
+            geometry: Geometry::Coaxial,
+            ..Default::default()
+        };
+        let map = RotorMap::new(&p);
+        for arm in 0..4 {
+            let (upper, lower) = (map.b_omega.column(2 * arm), map.b_omega.column(2 * arm + 1));
+            assert_eq!(upper.fixed_rows::<3>(0), lower.fixed_rows::<3>(0));
+            assert_eq!(upper[3], -lower[3]);
+            assert!((upper[1].hypot(upper[2]) - p.b * p.l).abs() < 1e-15);
+            // arms at 45°, 135°, 225°, 315°
+            let angle = (-upper[1]).atan2(upper[2]).rem_euclid(std::f64::consts::TAU);
+            let expected = std::f64::consts::FRAC_PI_4 * (1 + 2 * arm) as f64;
+            assert!((angle - expected).abs() < 1e-12, "arm {arm}: {angle}");
+        }
+        // The upper rotors alternate spin, so that each spin direction has one rotor on every arm.
+        assert_eq!(COAXIAL_SPIN.iter().sum::<f64>(), 0.0);
+    }
+
+    #[test]
+    fn allocation_round_trips_every_wrench_inside_the_limits() {
+        let p = PlantParams::default();
+        let hover = p.m * p.g;
+        for map in maps() {
+            for wrench in [
+                Wrench::new(hover, 0.0, 0.0, 0.0),
+                Wrench::new(hover * 1.1, 0.3, -0.2, 0.05),
+                Wrench::new(hover * 0.9, -0.4, 0.4, -0.04),
+            ] {
+                let omega = map.allocate(&wrench);
+                assert!(omega.iter().all(|&w| w > 0.0 && w < map.omega_max));
+                let back = map.wrench(&omega.map(|w| w * w));
+                assert!((back - wrench).abs().max() < 1e-9, "{back} vs {wrench}");
+            }
+        }
     }
 }

@@ -241,7 +241,7 @@ impl Plant {
         // Rotor LOE reduces thrust and drag, not the spinning mass: Ω_d uses the actual speeds.
         let ds = self
             .body
-            .derivative(&s, &wrench, geometry::residual_speed(&omega), force);
+            .derivative(&s, &wrench, self.map.residual_speed(&omega), force);
         let mut dz = Full::zeros();
         dz.fixed_rows_mut::<STATES>(0).copy_from(&ds);
         if self.params.tau_motor > 0.0 {
@@ -268,7 +268,7 @@ impl Plant {
             fa_true: effective - nominal,
             fs_true,
             omega_actual: self.motor,
-            omega_d: geometry::residual_speed(&self.motor),
+            omega_d: self.map.residual_speed(&self.motor),
         }
     }
 
