@@ -332,8 +332,8 @@ const PHYSICAL: [Variable; 11] = [
     Variable::integer("geometry", vr::GEOMETRY)
         .parameter(0.0)
         .min(0.0)
-        .max(1.0)
-        .describe("Rotor map of the allocation: 0 = B_Ω as printed in (49), 1 = the true 45° star"),
+        .max(2.0)
+        .describe("Rotor map of the allocation: 0 = B_Ω as printed in (49), 1 = the true 45° star, 2 = coaxial X8"),
 ];
 
 /// The tunable scalars of SPEC §4–§6 (`ftc::Tunables`); fixed during a run.

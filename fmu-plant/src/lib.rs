@@ -65,7 +65,7 @@ impl PlantFmu {
         let code = self.integer(vr::GEOMETRY);
         let geometry = Geometry::from_code(code).ok_or_else(|| {
             ModelError::invalid(format!(
-                "plant parameter `geometry` = {code} is invalid: 0 = printed, 1 = star45"
+                "plant parameter `geometry` = {code} is invalid: 0 = printed, 1 = star45, 2 = coaxial"
             ))
         })?;
         Ok(PlantParams {

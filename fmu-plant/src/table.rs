@@ -261,8 +261,8 @@ const PHYSICAL: [Variable; 12] = [
     Variable::integer("geometry", vr::GEOMETRY)
         .parameter(0.0)
         .min(0.0)
-        .max(1.0)
-        .describe("Rotor map: 0 = B_Ω exactly as printed in (49) (default), 1 = the true 45° star"),
+        .max(2.0)
+        .describe("Rotor map: 0 = B_Ω exactly as printed in (49) (default), 1 = the true 45° star, 2 = coaxial X8 (four arms, upper and lower rotor of opposite spin)"),
 ];
 
 const X0: [Variable; 12] = with_units(

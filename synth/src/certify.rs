@@ -254,8 +254,13 @@ impl Checker<'_> {
     fn margin(&mut self, problem: &str, lmi: &str, margin: f64, strict: bool) {
         let eps = self.gains.design.margin;
         // A non-strict bound (P ⪰ I written as P − I ⪰ 0) is accepted down to −1e-8 (the solver's
-        // tolerance); a strict one must keep half its requested margin.
-        let floor = if strict { 0.5 * eps } else { -1e-8 };
+        // tolerance; the solve imposes it with a margin 100× larger, `lmis::BOUND_MARGIN`); a
+        // strict one must keep half its requested margin.
+        let floor = if strict {
+            0.5 * eps
+        } else {
+            -lmis::BOUND_TOLERANCE
+        };
         self.push(
             format!("{problem}: {lmi}"),
             margin >= floor,

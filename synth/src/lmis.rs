@@ -33,6 +33,17 @@ pub mod names {
     pub const Q_POSITIVE: &str = "Q ≻ 0";
 }
 
+/// How far below zero `synth verify` accepts a non-strict bound's recomputed margin (P₁ ⪰ I,
+/// P₁ ⪯ p_max I, Q ⪰ I, W Wᵀ ⪯ k I): the solver's feasibility tolerance.
+pub const BOUND_TOLERANCE: f64 = 1e-8;
+
+/// The relative margin the solve imposes those bounds with — P₁ ⪰ (1 + δ) I,
+/// P₁ ⪯ (1 − δ) p_max I, Q ⪰ (1 + δ) I, W Wᵀ ⪯ (1 − δ) k I — so that the solver's residuals
+/// (of the order of its feasibility tolerance times the size of the matrix) cannot take the
+/// recomputed margin below −[`BOUND_TOLERANCE`]: δ = 100 × that tolerance. It moves the optimum
+/// by a relative 1e-6 (k, γ∞ and ε² by as much), far below what any gain or figure shows.
+pub const BOUND_MARGIN: f64 = 100.0 * BOUND_TOLERANCE;
+
 /// Diagonal matrix from a slice.
 pub fn diag(v: &[f64]) -> DMatrix<f64> {
     DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(v))
@@ -122,8 +133,16 @@ pub fn observer(
         ]),
         eps_m,
     )?;
-    model.psd(names::P_LOWER, p - Expr::identity(n), 0.0)?;
-    model.nsd(names::P_UPPER, p - Expr::identity(n) * d.p_max, 0.0)?;
+    model.psd(
+        names::P_LOWER,
+        p - Expr::identity(n) * (1.0 + BOUND_MARGIN),
+        0.0,
+    )?;
+    model.nsd(
+        names::P_UPPER,
+        p - Expr::identity(n) * ((1.0 - BOUND_MARGIN) * d.p_max),
+        0.0,
+    )?;
     let eta = if exact_matching {
         model.equal(names::MATCHING, &e.transpose() * p, r * c)?;
         model.minimize(eps2)?;
@@ -210,12 +229,19 @@ pub fn feedback(
         d.margin,
     )?;
     feedback_disk(&mut model, ctl, q, w, d)?;
-    model.psd(names::Q_LOWER, q - Expr::identity(n), 0.0)?;
-    // [[k I, W], [Wᵀ, I]] ⪰ 0 ⇔ W Wᵀ ⪯ k I (Schur complement on the I block).
+    model.psd(
+        names::Q_LOWER,
+        q - Expr::identity(n) * (1.0 + BOUND_MARGIN),
+        0.0,
+    )?;
+    // [[(1 − δ) k I, W], [Wᵀ, I]] ⪰ 0 ⇔ W Wᵀ ⪯ (1 − δ) k I (Schur complement on the I block).
     model.psd(
         names::GAIN_BOUND,
         Expr::block([
-            [Cell::from(k.times_identity(m)), Cell::from(w)],
+            [
+                Cell::from((1.0 - BOUND_MARGIN) * k.times_identity(m)),
+                Cell::from(w),
+            ],
             [Cell::Star, Cell::from(Expr::identity(n))],
         ]),
         0.0,
