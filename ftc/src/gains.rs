@@ -176,6 +176,32 @@ pub struct DesignChoices {
     pub control_radius: f64,
     /// Controller integration step h (s) for the max |λ| h check against RK4.
     pub step: f64,
+    /// How the controller LMIs (F and K∞) bound the matched nonlinearity (docs/synth.md).
+    #[serde(default)]
+    pub lipschitz_form: LipschitzForm,
+}
+
+/// The Young's-inequality form of the Lipschitz term in the controller LMIs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LipschitzForm {
+    /// SPEC §5: λ B_p B_pᵀ with γ_φ = sup ‖B_τ⁻¹ ∂φ/∂x_p‖ (the nonlinearity measured at the
+    /// input). Cheapest when B_τ is small (heavy frames).
+    #[default]
+    Input,
+    /// λ H Hᵀ with γ_p = sup ‖∂φ/∂x_p‖ (measured as an acceleration). `synth design` falls back
+    /// to it when the input form is infeasible: with a large B_τ (light frames) the input form
+    /// lets the whole bound γ_φ, set by the thrust-tilt row, act through the roll gain B_τ.
+    Acceleration,
+}
+
+impl LipschitzForm {
+    pub fn name(self) -> &'static str {
+        match self {
+            LipschitzForm::Input => "input",
+            LipschitzForm::Acceleration => "acceleration",
+        }
+    }
 }
 
 impl Default for DesignChoices {
@@ -197,6 +223,7 @@ impl Default for DesignChoices {
             control_alpha: 1.0,
             control_radius: 100.0,
             step: 1e-3,
+            lipschitz_form: LipschitzForm::Input,
         }
     }
 }

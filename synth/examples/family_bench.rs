@@ -15,16 +15,35 @@ use synth::certify;
 use synth::design;
 use synth::family::Family;
 
+/// CPU time of this process so far (user + system, both design threads), from /proc/self/stat.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the command name (which is in parentheses): utime and stime are the 12th
+    // and 13th, in clock ticks (100 per second on Linux).
+    let after = stat.rsplit_once(')').map_or("", |(_, rest)| rest);
+    let fields: Vec<&str> = after.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok()).unwrap_or(f64::NAN);
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+fn median(sorted: &[f64]) -> f64 {
+    match sorted.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => sorted[n / 2],
+        n => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+    }
+}
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let count: u64 = args.next().map_or(100, |a| a.parse().expect("COUNT"));
     let seed: u64 = args.next().map_or(1, |a| a.parse().expect("SEED"));
     let family = Family::default();
     let settings = Settings::default();
-    let (mut times, mut failures) = (Vec::new(), Vec::new());
+    let (mut times, mut cpu_times, mut failures) = (Vec::new(), Vec::new(), Vec::new());
     for i in 0..count {
         let p = family.sample(seed, i);
-        let started = Instant::now();
+        let (started, cpu_started) = (Instant::now(), cpu_seconds());
         let outcome = design::design(
             &p,
             &Envelope::default(),
@@ -46,8 +65,9 @@ fn main() {
             }
         });
         let t = started.elapsed().as_secs_f64();
+        let cpu = cpu_seconds() - cpu_started;
         println!(
-            "{i:3} m={:.3} l={:.3} Ixx={:.4} Izz={:.4} b={:.3e} Ωmax={:.0} hover={:.2} {:<8} {t:6.2} s {}",
+            "{i:3} m={:.3} l={:.3} Ixx={:.4} Izz={:.4} b={:.3e} Ωmax={:.0} hover={:.2} {:<8} {t:6.2} s wall {cpu:6.2} s CPU {}",
             p.m,
             p.l,
             p.ixx,
@@ -62,23 +82,20 @@ fn main() {
             }
         );
         times.push(t);
+        cpu_times.push(cpu);
         if outcome.is_err() {
             failures.push(i);
         }
     }
     times.sort_by(f64::total_cmp);
-    let median = if times.is_empty() {
-        f64::NAN
-    } else if times.len() % 2 == 1 {
-        times[times.len() / 2]
-    } else {
-        0.5 * (times[times.len() / 2 - 1] + times[times.len() / 2])
-    };
+    cpu_times.sort_by(f64::total_cmp);
+    let verified = count as usize - failures.len();
     println!(
-        "{} airframes (seed {seed}): {} verified ({:.1} %), design time median {median:.2} s, max {:.2} s; failed: {failures:?}",
-        count,
-        count as usize - failures.len(),
-        100.0 * (count as usize - failures.len()) as f64 / count as f64,
+        "{count} airframes (seed {seed}): {verified} verified ({:.1} %); design time wall median {:.2} s, max {:.2} s; CPU (both threads) median {:.2} s, max {:.2} s; failed: {failures:?}",
+        100.0 * verified as f64 / count as f64,
+        median(&times),
         times.last().copied().unwrap_or(f64::NAN),
+        median(&cpu_times),
+        cpu_times.last().copied().unwrap_or(f64::NAN),
     );
 }

@@ -126,7 +126,11 @@ pub fn observer_lmi(
     let b12 = p * e - c.transpose() * r.transpose();
     let b13 = p * m;
     let b14 = p * h;
-    let b22 = -(diag(sigma) - eye(nf) * g1);
+    // G₁ = g₁ diag(min(1, ‖E_i‖²)) (lmis::fault_error_weights), written out again.
+    let g1_diag: Vec<f64> = (0..nf)
+        .map(|j| g1 * e.column(j).norm_squared().min(1.0))
+        .collect();
+    let b22 = -(diag(sigma) - diag(&g1_diag));
     let b33 = eye(nz) * -eps2;
     let b44 = eye(nh) * -gamma_p.powi(-2);
     block(&[
@@ -143,39 +147,63 @@ pub fn disk(x: &DMatrix<f64>, m: &DMatrix<f64>, radius: f64) -> DMatrix<f64> {
     block(&[&[&rx, m], &[&m.transpose(), &rx]])
 }
 
-/// The controller LMI (30) after congruence (see `lmis::feedback`).
+/// The matrix X of the Young term λ X Xᵀ and its Lipschitz constant (see
+/// `lmis::lipschitz_channel`): (B_p, γ_φ) in the input form, (H = [0; I4], γ_p) in the
+/// acceleration form.
+fn young_channel(
+    ctl: &ControlSystem,
+    form: ftc::gains::LipschitzForm,
+    gamma_p: f64,
+    gamma_phi: f64,
+) -> (DMatrix<f64>, f64) {
+    match form {
+        ftc::gains::LipschitzForm::Input => (ctl.b_p.clone(), gamma_phi),
+        ftc::gains::LipschitzForm::Acceleration => {
+            let mut h = DMatrix::zeros(8, 4);
+            h.view_mut((4, 0), (4, 4)).fill_with_identity();
+            (h, gamma_p)
+        }
+    }
+}
+
+/// The controller LMI (30) after congruence (see `lmis::feedback`); `x` and `gamma` from
+/// [`young_channel`].
 pub fn feedback_lmi(
     ctl: &ControlSystem,
+    x: &DMatrix<f64>,
     q: &DMatrix<f64>,
     w: &DMatrix<f64>,
     lambda: f64,
-    gamma_phi: f64,
+    gamma: f64,
     alpha: f64,
 ) -> DMatrix<f64> {
     let n = q.nrows();
     let b = &ctl.b_p;
-    let b11 = he(&(&ctl.a_p * q - b * w)) + b * b.transpose() * lambda + q * (2.0 * alpha);
-    let b12 = q * gamma_phi;
+    let b11 = he(&(&ctl.a_p * q - b * w)) + x * x.transpose() * lambda + q * (2.0 * alpha);
+    let b12 = q * gamma;
     block(&[&[&b11, &b12], &[&b12.transpose(), &(eye(n) * -lambda)]])
 }
 
-/// FTC-II's bounded-real LMI (see `lmis::bounded_real`).
+/// FTC-II's bounded-real LMI (see `lmis::bounded_real`); `x` and `gamma` as for
+/// [`feedback_lmi`].
+#[allow(clippy::too_many_arguments)]
 pub fn bounded_real_lmi(
     ctl: &ControlSystem,
+    x: &DMatrix<f64>,
     q: &DMatrix<f64>,
     w: &DMatrix<f64>,
     lambda: f64,
     gamma_inf: f64,
-    gamma_phi: f64,
+    gamma: f64,
     alpha: f64,
 ) -> DMatrix<f64> {
     let n = q.nrows();
     let b = &ctl.b_p;
     let (b_w, c_z) = lmis::performance_channels(ctl);
     let (nw, nz) = (b_w.ncols(), c_z.nrows());
-    let b11 = he(&(&ctl.a_p * q - b * w)) + b * b.transpose() * lambda + q * (2.0 * alpha);
+    let b11 = he(&(&ctl.a_p * q - b * w)) + x * x.transpose() * lambda + q * (2.0 * alpha);
     let b13 = q * c_z.transpose();
-    let b14 = q * gamma_phi;
+    let b14 = q * gamma;
     block(&[
         &[&b11, &b_w, &b13, &b14],
         &[
@@ -430,6 +458,7 @@ pub fn verify(gains: &Gains) -> Result<Verification, ftc::GainsError> {
     }
 
     let ctl = ControlSystem::new(params);
+    let (x, gamma) = young_channel(&ctl, d.lipschitz_form, gamma_p, gamma_phi);
     for (problem, field, gain_rows, cert, bounded) in [
         (
             crate::design::FEEDBACK,
@@ -452,15 +481,16 @@ pub fn verify(gains: &Gains) -> Result<Verification, ftc::GainsError> {
         let main = if bounded {
             bounded_real_lmi(
                 &ctl,
+                &x,
                 &q,
                 &w,
                 cert.lambda,
                 cert.bound,
-                gamma_phi,
+                gamma,
                 d.control_alpha,
             )
         } else {
-            feedback_lmi(&ctl, &q, &w, cert.lambda, gamma_phi, d.control_alpha)
+            feedback_lmi(&ctl, &x, &q, &w, cert.lambda, gamma, d.control_alpha)
         };
         let main_name = if bounded {
             names::BOUNDED_REAL

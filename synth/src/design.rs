@@ -3,8 +3,8 @@
 use ftc::ObserverDesign;
 use ftc::gains::{
     Certificates, DesignChoices, Envelope, FORMAT_VERSION, FeedbackCertificate, Ftc1Gains,
-    Ftc2Gains, Gains, LmiReport, ObserverCertificate, ObserverGains, ObserverSet, SolverInfo,
-    rows_of,
+    Ftc2Gains, Gains, LipschitzForm, LmiReport, ObserverCertificate, ObserverGains, ObserverSet,
+    SolverInfo, rows_of,
 };
 use lmi::{Bisection, ModelError, Settings, Solution, Status};
 use nalgebra::DMatrix;
@@ -291,11 +291,12 @@ pub fn augmented_sigma(
     d: &DesignChoices,
     settings: &Settings,
 ) -> Result<SigmaSearch, DesignError> {
-    // Σ − g₁ I ≻ 0 needs σ₀ minᵢ‖E_i‖² > g₁: start just above that floor.
-    let min_scale = lmis::channel_scales(&sys.e)
+    // Σ − G₁ ≻ 0 needs σ₀ ‖E_i‖² > g₁ min(1, ‖E_i‖²) on every channel
+    // (lmis::fault_error_weights): start just above that floor.
+    let floor = lmis::channel_scales(&sys.e)
         .into_iter()
-        .fold(f64::INFINITY, f64::min);
-    let lo = (d.g1 / min_scale * 1.01).ln();
+        .fold(0.0f64, |f, s| f.max(s.recip().min(1.0)));
+    let lo = (d.g1 * floor * 1.01).ln();
     let hi = 1e3f64.ln();
     let bisection: Bisection = lmi::bisect(hi, lo, 0.01, |log_s| {
         let (_, sigma) = lmis::adaptation_gains(&sys.e, d.gamma0, log_s.exp());
@@ -342,6 +343,61 @@ fn solve_feedback(
         lambda: sol.scalar(fm.lambda),
         bound: sol.scalar(fm.bound),
     })
+}
+
+/// F and K∞ in the input form of the Lipschitz term (SPEC §5), or, when either is not verified
+/// there, both in the acceleration form (`LipschitzForm`, docs/synth.md); the error of an
+/// airframe infeasible in both says which quantities make it so and which options to change.
+fn state_feedback(
+    ctl: &ControlSystem,
+    lipschitz: &LipschitzBounds,
+    choices: &DesignChoices,
+    settings: &Settings,
+) -> Result<(LipschitzForm, FeedbackResult, FeedbackResult), DesignError> {
+    let mut failures = Vec::new();
+    for form in [LipschitzForm::Input, LipschitzForm::Acceleration] {
+        let d = DesignChoices {
+            lipschitz_form: form,
+            ..*choices
+        };
+        let gamma = lipschitz.for_form(form);
+        let both = solve_feedback(
+            FEEDBACK,
+            lmis::feedback(ctl, gamma, &d).map_err(model_err(FEEDBACK))?,
+            names::FEEDBACK,
+            settings,
+        )
+        .and_then(|feedback| {
+            let ftc2 = solve_feedback(
+                FTC2,
+                lmis::bounded_real(ctl, gamma, &d).map_err(model_err(FTC2))?,
+                names::BOUNDED_REAL,
+                settings,
+            )?;
+            Ok((form, feedback, ftc2))
+        });
+        match both {
+            Ok(result) => return Ok(result),
+            Err(e) => failures.push(format!("{} form: {e}", form.name())),
+        }
+    }
+    let b_tau: Vec<String> = (0..4)
+        .map(|i| format!("{:.4}", ctl.b_p[(4 + i, i)]))
+        .collect();
+    Err(DesignError::Invalid(format!(
+        "the state feedback has no verified solution for this airframe ({}). Both forms of the \
+         Lipschitz term were tried: the input form needs the nonlinearity γ_φ = {:.4} acting through \
+         B_τ = diag({}) to be dominated inside the disk of radius r = {} with decay α = {}; the \
+         acceleration form needs γ_p = {:.4} dominated through the same gains. Raise \
+         --control-radius (a faster closed loop), lower --control-alpha, or fly a smaller \
+         envelope (smaller angles and rates lower γ_p and γ_φ)",
+        failures.join("; "),
+        lipschitz.gamma_phi,
+        b_tau.join(", "),
+        choices.control_radius,
+        choices.control_alpha,
+        lipschitz.gamma_p,
+    )))
 }
 
 /// How design A's σ₀ is chosen.
@@ -434,19 +490,8 @@ pub fn design_with(
             let (sol_b, partitioned) =
                 solve_observer(&sys_b, lipschitz.gamma_p, d.sigma0, &d, settings)?;
             require(OBSERVER_B, &sol_b)?;
-            let feedback = solve_feedback(
-                FEEDBACK,
-                lmis::feedback(&ctl, lipschitz.gamma_phi, &d).map_err(model_err(FEEDBACK))?,
-                names::FEEDBACK,
-                settings,
-            )?;
-            let ftc2 = solve_feedback(
-                FTC2,
-                lmis::bounded_real(&ctl, lipschitz.gamma_phi, &d).map_err(model_err(FTC2))?,
-                names::BOUNDED_REAL,
-                settings,
-            )?;
-            Ok((partitioned, feedback, ftc2))
+            let (form, feedback, ftc2) = state_feedback(&ctl, &lipschitz, &d, settings)?;
+            Ok((partitioned, feedback, ftc2, form))
         })();
         let augmented = augmented
             .join()
@@ -454,7 +499,8 @@ pub fn design_with(
         (augmented, others)
     });
     // Errors are reported in the order of a sequential design: observer B first.
-    let (partitioned, feedback, ftc2) = others?;
+    let (partitioned, feedback, ftc2, form) = others?;
+    d.lipschitz_form = form;
     let (sigma_search, augmented) = augmented_branch?;
     d.augmented_sigma0_threshold = sigma_search.threshold;
     d.augmented_sigma0 = sigma_search.used;

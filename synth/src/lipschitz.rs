@@ -61,6 +61,16 @@ fn symmetric_grid(x: f64, n: usize) -> impl Iterator<Item = f64> + Clone {
     (0..n).map(move |i| -x + 2.0 * x * i as f64 / (n - 1) as f64)
 }
 
+impl LipschitzBounds {
+    /// The constant the controller LMIs use in `form`: γ_φ (input) or γ_p (acceleration).
+    pub fn for_form(&self, form: ftc::gains::LipschitzForm) -> f64 {
+        match form {
+            ftc::gains::LipschitzForm::Input => self.gamma_phi,
+            ftc::gains::LipschitzForm::Acceleration => self.gamma_p,
+        }
+    }
+}
+
 /// Samples the envelope and returns γ_p and γ_φ.
 pub fn bounds(params: &PlantParams, envelope: &Envelope) -> LipschitzBounds {
     let model = InnerModel::new(params);

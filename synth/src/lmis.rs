@@ -11,7 +11,7 @@
 //! The block expressions are written once here; [`crate::certify`] re-assembles the same
 //! matrices numerically from a gains file's stored matrices, independently of this module.
 
-use ftc::gains::DesignChoices;
+use ftc::gains::{DesignChoices, LipschitzForm};
 use lmi::{Cell, Expr, Model, ModelError, Var};
 use nalgebra::DMatrix;
 
@@ -54,6 +54,26 @@ pub fn channel_scales(e: &DMatrix<f64>) -> Vec<f64> {
     (0..e.ncols()).map(|j| e.column(j).norm_squared()).collect()
 }
 
+/// G₁ = g₁ diag(min(1, ‖E_i‖²)): the Young's weight of the fault-error block −(Σ − G₁). Σ scales
+/// with ‖E_i‖², so a channel with a small ‖E_i‖² (a heavy frame's 1/I_zz) would otherwise have
+/// Σ_i below g₁ and the block could never be negative; on channels with ‖E_i‖² ≥ 1 (every channel
+/// of SPEC §2's airframe) it is g₁ as in SPEC §5.
+pub fn fault_error_weights(e: &DMatrix<f64>, g1: f64) -> Vec<f64> {
+    channel_scales(e).iter().map(|s| g1 * s.min(1.0)).collect()
+}
+
+/// X of the controller LMIs' Young term λ X Xᵀ: B_p in the input form, H = [0; I4] in the
+/// acceleration form (its Lipschitz constant: `LipschitzBounds::for_form`).
+pub fn young_matrix(ctl: &ControlSystem, form: LipschitzForm) -> DMatrix<f64> {
+    match form {
+        LipschitzForm::Input => ctl.b_p.clone(),
+        LipschitzForm::Acceleration => {
+            let (n, m) = (ctl.a_p.nrows(), ctl.b_p.ncols());
+            DMatrix::from_fn(n, m, |i, j| if i == n - m + j { 1.0 } else { 0.0 })
+        }
+    }
+}
+
 /// Γ_i = γ₀/‖E_i‖² and Σ_i = σ₀ ‖E_i‖² (SPEC §4).
 pub fn adaptation_gains(e: &DMatrix<f64>, gamma0: f64, sigma0: f64) -> (Vec<f64>, Vec<f64>) {
     let scales = channel_scales(e);
@@ -94,7 +114,7 @@ pub fn observer(
     let r = model.matrix("R1", nf, c.nrows());
     let eps2 = model.scalar("eps2");
     let eps_m = d.margin;
-    let sigma_block = diag(sigma) - DMatrix::identity(nf, nf) * d.g1;
+    let sigma_block = diag(sigma) - diag(&fault_error_weights(e, d.g1));
     // [e; e_f; ζ; φ̃]: (16)–(21) with the Lipschitz term's Schur complement done right and the
     // σ-modification's −Σ on e_f (docs/synth.md, "observer").
     let lmi = Expr::block([
@@ -181,10 +201,17 @@ pub struct FeedbackModel {
     pub bound: Var,
 }
 
-/// He(A_p Q − B_p W) + λ B_p B_pᵀ + 2α Q: the (1,1) block common to both feedback LMIs.
-fn closed_loop_block(ctl: &ControlSystem, q: Var, w: Var, lambda: Var, alpha: f64) -> Expr {
-    let b = &ctl.b_p;
-    (&ctl.a_p * q - b * w).he() + lambda.times_matrix(&(b * b.transpose())) + 2.0 * alpha * q
+/// He(A_p Q − B_p W) + λ X Xᵀ + 2α Q (X = B_p or H, [`young_matrix`]): the (1,1) block
+/// common to both feedback LMIs.
+fn closed_loop_block(
+    ctl: &ControlSystem,
+    x: &DMatrix<f64>,
+    q: Var,
+    w: Var,
+    lambda: Var,
+    alpha: f64,
+) -> Expr {
+    (&ctl.a_p * q - &ctl.b_p * w).he() + lambda.times_matrix(&(x * x.transpose())) + 2.0 * alpha * q
 }
 
 fn feedback_disk(
@@ -206,11 +233,15 @@ fn feedback_disk(
 }
 
 /// The corrected controller LMI of SPEC §5 (F = W Q⁻¹).
+///
+/// `gamma` is the Lipschitz constant of `d.lipschitz_form` (γ_φ for the input form, γ_p for the
+/// acceleration form; [`young_matrix`]).
 pub fn feedback(
     ctl: &ControlSystem,
-    gamma_phi: f64,
+    gamma: f64,
     d: &DesignChoices,
 ) -> Result<FeedbackModel, ModelError> {
+    let x = young_matrix(ctl, d.lipschitz_form);
     let (n, m) = (ctl.a_p.nrows(), ctl.b_p.ncols());
     let mut model = Model::new();
     let q = model.symmetric("Q", n);
@@ -221,8 +252,8 @@ pub fn feedback(
         names::FEEDBACK,
         Expr::block([
             [
-                Cell::from(closed_loop_block(ctl, q, w, lambda, d.control_alpha)),
-                Cell::from(gamma_phi * q),
+                Cell::from(closed_loop_block(ctl, &x, q, w, lambda, d.control_alpha)),
+                Cell::from(gamma * q),
             ],
             [Cell::Star, Cell::from(-lambda.times_identity(n))],
         ]),
@@ -271,12 +302,13 @@ pub fn performance_channels(ctl: &ControlSystem) -> (DMatrix<f64>, DMatrix<f64>)
     (b_w, c_z)
 }
 
-/// FTC-II's bounded-real LMI (K∞ = W Q⁻¹), minimising γ∞.
+/// FTC-II's bounded-real LMI (K∞ = W Q⁻¹), minimising γ∞; `gamma` as for [`feedback`].
 pub fn bounded_real(
     ctl: &ControlSystem,
-    gamma_phi: f64,
+    gamma: f64,
     d: &DesignChoices,
 ) -> Result<FeedbackModel, ModelError> {
+    let x = young_matrix(ctl, d.lipschitz_form);
     let (n, m) = (ctl.a_p.nrows(), ctl.b_p.ncols());
     let (b_w, c_z) = performance_channels(ctl);
     let (nw, nz) = (b_w.ncols(), c_z.nrows());
@@ -289,10 +321,10 @@ pub fn bounded_real(
         names::BOUNDED_REAL,
         Expr::block([
             [
-                Cell::from(closed_loop_block(ctl, q, w, lambda, d.control_alpha)),
+                Cell::from(closed_loop_block(ctl, &x, q, w, lambda, d.control_alpha)),
                 Cell::from(b_w),
                 Cell::from(q * &c_z.transpose()),
-                Cell::from(gamma_phi * q),
+                Cell::from(gamma * q),
             ],
             [
                 Cell::Star,
