@@ -297,13 +297,25 @@ pub fn augmented_sigma(
         .into_iter()
         .fold(0.0f64, |f, s| f.max(s.recip().min(1.0)));
     let lo = (d.g1 * floor * 1.01).ln();
-    let hi = 1e3f64.ln();
-    let bisection: Bisection = lmi::bisect(hi, lo, 0.01, |log_s| {
-        let (_, sigma) = lmis::adaptation_gains(&sys.e, d.gamma0, log_s.exp());
-        let om = lmis::observer(sys, gamma_p, &sigma, false, d)?;
-        om.model.solve(settings)
-    })
-    .map_err(model_err(OBSERVER_A))?;
+    // The feasible end is σ₀ = 1e3; where Σ = 1e3 ‖E_i‖² is too stiff for the solver to verify
+    // (Σ up to 1e5 against B_τ entries below 1 on heavy frames), 1e2 and then 10.
+    let mut hi = 1e3f64.ln();
+    let mut bisection: Bisection;
+    loop {
+        bisection = lmi::bisect(hi, lo, 0.01, |log_s| {
+            let (_, sigma) = lmis::adaptation_gains(&sys.e, d.gamma0, log_s.exp());
+            let om = lmis::observer(sys, gamma_p, &sigma, false, d)?;
+            om.model.solve(settings)
+        })
+        .map_err(model_err(OBSERVER_A))?;
+        let retry = bisection.outcome == lmi::BisectOutcome::FeasibleEndNotVerified
+            && hi > 10f64.ln() + 1e-9
+            && 10f64.ln() > lo;
+        if !retry {
+            break;
+        }
+        hi -= 10f64.ln();
+    }
     match (bisection.outcome, bisection.feasible) {
         (lmi::BisectOutcome::FeasibleEndNotVerified, _) | (_, None) => {
             Err(DesignError::SigmaSearch {
