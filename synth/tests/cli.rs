@@ -244,8 +244,14 @@ const PLANT: &str = "m = 1.64\ng = 9.81\nIxx = 0.044\nIyy = 0.044\nIzz = 0.088\n
 b = 0.00001\nd = 0.0000003\nl = 0.4\nOmega_max = 800.0\n";
 
 #[test]
-fn a_plant_file_with_a_missing_field_is_named() {
-    design_fails_naming(&[], Some(&PLANT.replace("Iyy = 0.044\n", "")), "Iyy");
+fn a_plant_file_with_an_unknown_field_names_it_and_the_nearest_valid_one() {
+    // A missing field takes SPEC §2's default (model/src/params.rs tests it); an unknown one is
+    // refused before any solve.
+    design_fails_naming(
+        &[],
+        Some(&PLANT.replace("Omega_max = 800.0", "Omega_mx = 800.0")),
+        "`Omega_mx` (did you mean `Omega_max`?)",
+    );
 }
 
 #[test]
