@@ -122,7 +122,11 @@ mod tests {
         let healthy = available_control_authority(&p, &dead(&[]));
         for rotor in 0..8 {
             let one = available_control_authority(&p, &dead(&[rotor]));
-            assert!(one > 0.0 && one < healthy, "rotor {}: {one} (healthy {healthy})", rotor + 1);
+            assert!(
+                one > 0.0 && one < healthy,
+                "rotor {}: {one} (healthy {healthy})",
+                rotor + 1
+            );
         }
         for arm in 0..4 {
             let both = available_control_authority(&p, &dead(&[2 * arm, 2 * arm + 1]));

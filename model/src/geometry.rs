@@ -49,8 +49,7 @@ impl Geometry {
     }
 
     /// What a `geometry` value may be, for error messages.
-    pub const EXPECTED: &'static str =
-        "a geometry code 0 (printed), 1 (star45) or 2 (coaxial), or one of the names printed, star45, coaxial";
+    pub const EXPECTED: &'static str = "a geometry code 0 (printed), 1 (star45) or 2 (coaxial), or one of the names printed, star45, coaxial";
 
     /// Inverse of [`Geometry::name`].
     pub fn from_name(name: &str) -> Option<Self> {
@@ -340,7 +339,9 @@ mod tests {
             assert_eq!(upper[3], -lower[3]);
             assert!((upper[1].hypot(upper[2]) - p.b * p.l).abs() < 1e-15);
             // arms at 45°, 135°, 225°, 315°
-            let angle = (-upper[1]).atan2(upper[2]).rem_euclid(std::f64::consts::TAU);
+            let angle = (-upper[1])
+                .atan2(upper[2])
+                .rem_euclid(std::f64::consts::TAU);
             let expected = std::f64::consts::FRAC_PI_4 * (1 + 2 * arm) as f64;
             assert!((angle - expected).abs() < 1e-12, "arm {arm}: {angle}");
         }

@@ -231,10 +231,12 @@ impl PlantParams {
 
     /// Parses and validates the TOML text of a plant file (see [`PlantParams::from_toml_file`]).
     pub fn from_toml_str(text: &str) -> Result<Self, ParamError> {
-        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| ParamError::File {
-            path: "<string>".into(),
-            message: e.message().to_string(),
-        })?;
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| ParamError::File {
+                path: "<string>".into(),
+                message: e.message().to_string(),
+            })?;
         let mut params = Self::default();
         for (name, value) in &table {
             let value = match value {
@@ -445,8 +447,9 @@ mod tests {
 
     #[test]
     fn a_partial_file_takes_spec_defaults_for_the_rest() {
-        let p = PlantParams::from_toml_str("m = 2.5\nl = 0.5\nIxx = 0.08\nIyy = 0.08\nIzz = 0.15\n")
-            .unwrap();
+        let p =
+            PlantParams::from_toml_str("m = 2.5\nl = 0.5\nIxx = 0.08\nIyy = 0.08\nIzz = 0.15\n")
+                .unwrap();
         let expected = PlantParams {
             m: 2.5,
             l: 0.5,
@@ -456,7 +459,10 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(p, expected);
-        assert_eq!(PlantParams::from_toml_str("").unwrap(), PlantParams::default());
+        assert_eq!(
+            PlantParams::from_toml_str("").unwrap(),
+            PlantParams::default()
+        );
     }
 
     #[test]
@@ -492,7 +498,8 @@ mod tests {
     #[test]
     fn geometry_takes_the_fmu_code_or_the_name() {
         for g in Geometry::ALL {
-            let by_code = PlantParams::from_toml_str(&format!("geometry = {}\n", g.code())).unwrap();
+            let by_code =
+                PlantParams::from_toml_str(&format!("geometry = {}\n", g.code())).unwrap();
             let by_name =
                 PlantParams::from_toml_str(&format!("geometry = \"{}\"\n", g.name())).unwrap();
             assert_eq!(by_code.geometry, g);

@@ -54,9 +54,10 @@ impl GainsInfo {
     }
 }
 
-/// The plant parameters the metrics need (g, Ω_max), with the run's overrides.
+/// The plant parameters the metrics need (g, Ω_max; the airframe for the authority index), with
+/// the run's overrides.
 pub fn metric_params(spec: &RunSpec) -> PlantParams {
-    let mut params = PlantParams::default();
+    let mut params = spec.plant;
     for (name, value) in &spec.plant_overrides {
         if let Value::Real(v) = value {
             match name.as_str() {

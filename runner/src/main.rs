@@ -9,6 +9,7 @@ use octoftc::evaluate::{GainsInfo, evaluate};
 use octoftc::output::{self, MetricsJson, OutputDir, RunInfo};
 use octoftc::sweep::{self, Mode, Success, Sweep};
 use octoftc::{ClosedLoopFmus, ControllerChoice, RunSpec, figures, paper, params};
+use octorotor::PlantParams;
 use sim::Scenario;
 
 #[derive(Parser)]
@@ -121,6 +122,11 @@ struct FmuArgs {
     /// A gains file for the controller FMU (its `gains_file`) [default: the FMU's own]
     #[arg(long, value_name = "FILE")]
     gains: Option<PathBuf>,
+    /// A plant file (TOML, any subset of the plant FMU's parameter names, the rest SPEC §2's):
+    /// sets the plant FMU's physical parameters and the controller FMU's model of them; pair it
+    /// with --gains from `synth design --plant FILE`
+    #[arg(long, value_name = "FILE")]
+    plant: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -147,6 +153,10 @@ struct RunArgs {
     /// 25 s; 0: no trace.csv, metrics.json only). The metrics always use every point.
     #[arg(long, value_name = "N", default_value_t = 1)]
     trace_every: usize,
+    /// One FMU parameter for this run, after --plant (repeatable): a plant FMU parameter
+    /// (m, loe[2], geometry=coaxial, …) or ftc.NAME for the controller FMU's
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
 }
 
 fn main() -> ExitCode {
@@ -211,6 +221,14 @@ impl FmuArgs {
         ClosedLoopFmus::open(&plant, &controller)
     }
 
+    /// `--plant`'s airframe, or SPEC §2's.
+    fn plant(&self) -> Result<PlantParams> {
+        match &self.plant {
+            Some(path) => Ok(PlantParams::from_toml_file(path)?),
+            None => Ok(PlantParams::default()),
+        }
+    }
+
     /// `--gains` as an absolute path (the FMU resolves relative paths against the process's
     /// working directory; absolute is unambiguous in the run record too).
     fn gains_file(&self) -> Result<Option<PathBuf>> {
@@ -227,8 +245,15 @@ fn run(args: RunArgs) -> Result<()> {
     let mut spec = RunSpec::new(scenario, controller);
     spec.duration = args.duration;
     spec.gains_file = args.fmus.gains_file()?;
+    spec.plant = args.fmus.plant()?;
     spec.validate()?;
     let fmus = args.fmus.open()?;
+    for text in &args.set {
+        let (name, value) = octoftc::spec::parse_set(text)?;
+        params::resolve(&name, &fmus)
+            .with_context(|| format!("--set `{text}`"))?
+            .apply(&mut spec, value);
+    }
     let gains = GainsInfo::resolve(&fmus, spec.gains_file.as_ref())?;
     let out = OutputDir::create(&args.out, args.force)?;
     let evaluated = evaluate(&fmus, &spec, &gains)?;
@@ -294,6 +319,7 @@ fn paper(args: PaperArgs) -> Result<()> {
         controllers,
         duration: args.duration,
         gains_file: args.fmus.gains_file()?,
+        plant: args.fmus.plant()?,
     };
     RunSpec {
         duration: options.duration,
@@ -379,6 +405,7 @@ fn sweep(args: SweepArgs) -> Result<()> {
             max_rms_angle: args.success_rms_angle,
         },
         gains_file: args.fmus.gains_file()?,
+        plant: args.fmus.plant()?,
     };
     sweep.validate()?;
     if args.shard.is_none() {

@@ -26,6 +26,8 @@ pub struct PaperOptions {
     pub controllers: Vec<ControllerChoice>,
     pub duration: f64,
     pub gains_file: Option<PathBuf>,
+    /// The airframe both FMUs fly (`--plant`).
+    pub plant: octorotor::PlantParams,
 }
 
 /// `metrics.csv`'s header (one row per scenario × controller).
@@ -98,6 +100,7 @@ pub fn run(fmus: &ClosedLoopFmus, options: &PaperOptions) -> Result<PaperOutcome
                 let mut spec = RunSpec::new(scenario, c);
                 spec.duration = options.duration;
                 spec.gains_file = options.gains_file.clone();
+                spec.plant = options.plant;
                 spec
             })
             .collect();

@@ -15,6 +15,7 @@ use std::fmt;
 
 use anyhow::{Result, bail};
 use fmi2_import::{Causality, ModelDescription, VarType, VariableKind};
+use octorotor::names::edit_distance;
 
 use crate::master::ClosedLoopFmus;
 use crate::spec::{RunSpec, Value};
@@ -141,23 +142,6 @@ fn candidates(fmus: &ClosedLoopFmus) -> Vec<String> {
             .map(|v| format!("ftc.{}", v.name)),
     );
     names
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let above = row[j + 1];
-            row[j + 1] = (above + 1)
-                .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != cb));
-            diagonal = above;
-        }
-    }
-    row[b.len()]
 }
 
 /// Up to four known names closest to `name` (same base before `[` first).

@@ -115,6 +115,8 @@ pub struct RunSpec {
     pub plant_overrides: Vec<(String, Value)>,
     /// Controller FMU parameters set after the run's own (`controller`, `smc_enabled`).
     pub controller_overrides: Vec<(String, Value)>,
+    /// The airframe both FMUs are set to (`--plant`): SPEC §2's unless given.
+    pub plant: PlantParams,
     /// The controller's `gains_file` (absolute); None = the FMU's bundled gains.
     pub gains_file: Option<PathBuf>,
     /// Communication step and duration (s).
@@ -132,6 +134,7 @@ impl RunSpec {
             fault_time: scenario.fault_time(),
             plant_overrides: Vec::new(),
             controller_overrides: Vec::new(),
+            plant: PlantParams::default(),
             gains_file: None,
             step: sim::scenario::STEP,
             duration: sim::scenario::DURATION,
@@ -156,7 +159,7 @@ impl RunSpec {
     /// names, then the overrides.
     pub fn plant_parameters(&self) -> Result<Vec<(String, Value)>> {
         let mut values: Vec<(String, Value)> =
-            fmu_names::plant_parameters(&PlantParams::default(), &self.faults, &State::zeros())?
+            fmu_names::plant_parameters(&self.plant, &self.faults, &State::zeros())?
                 .into_iter()
                 .map(|(n, v)| (n, v.into()))
                 .collect();
@@ -176,6 +179,15 @@ impl RunSpec {
                 Value::Boolean(self.controller.smc_enabled),
             ),
         ];
+        // The controller's model of the airframe: set only when it is not SPEC §2's, so that a
+        // default run sets exactly what it set before.
+        if self.plant != PlantParams::default() {
+            values.extend(
+                fmu_names::controller_physical_parameters(&self.plant)
+                    .into_iter()
+                    .map(|(n, v)| (n, v.into())),
+            );
+        }
         if let Some(path) = &self.gains_file {
             values.push((
                 "gains_file".to_string(),
@@ -184,6 +196,24 @@ impl RunSpec {
         }
         apply_overrides(&mut values, &self.controller_overrides);
         values
+    }
+}
+
+/// Splits `--set NAME=VALUE`; NAME is checked against the FMUs by the caller, as a sweep
+/// parameter is (`params::resolve`). `geometry` (and `ftc.geometry`) also take a geometry's name.
+pub fn parse_set(text: &str) -> Result<(String, f64)> {
+    let Some((name, value)) = text.split_once('=') else {
+        bail!("--set `{text}`: expected NAME=VALUE");
+    };
+    let (name, value) = (name.trim(), value.trim());
+    if name.trim_start_matches("ftc.") == "geometry"
+        && let Some(g) = octorotor::Geometry::from_name(value)
+    {
+        return Ok((name.to_string(), f64::from(g.code())));
+    }
+    match value.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok((name.to_string(), v)),
+        _ => bail!("--set `{text}`: `{value}` is not a finite number"),
     }
 }
 

@@ -61,6 +61,8 @@ pub struct Sweep {
     pub duration: f64,
     pub success: Success,
     pub gains_file: Option<PathBuf>,
+    /// The airframe both FMUs fly (`--plant`).
+    pub plant: octorotor::PlantParams,
 }
 
 /// `K/N`: the runs whose index i has i mod N = K (0 ≤ K < N).
@@ -206,6 +208,7 @@ impl Sweep {
         let mut spec = RunSpec::new(self.scenario, self.controller);
         spec.duration = self.duration;
         spec.gains_file = self.gains_file.clone();
+        spec.plant = self.plant;
         spec
     }
 

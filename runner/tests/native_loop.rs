@@ -110,3 +110,38 @@ fn beyond_the_paper_the_noisy_gusty_and_rotor_loss_runs_match_too() {
         );
     }
 }
+
+#[test]
+fn run_with_a_plant_file_reproduces_the_native_loop_on_that_airframe_bit_for_bit() {
+    // A user's airframe (a 2.5 kg coaxial X8 from a partial plant file) with gains designed for
+    // it by `synth design --plant`: `--plant` must set the plant FMU's physical parameters and
+    // the controller FMU's model of them, so that the FMU loop is the native loop on that plant.
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let plant = octorotor::PlantParams::from_toml_file(&data.join("coaxial_plant.toml")).unwrap();
+    assert_eq!(plant.geometry, octorotor::Geometry::Coaxial);
+    let gains_path = data.join("coaxial_gains.toml");
+    let gains = Gains::from_file(&gains_path).unwrap();
+    assert_eq!(
+        gains.plant, plant,
+        "the committed gains are for the committed plant file"
+    );
+    let fmus = fmus();
+    for controller in [ControllerChoice::ALL[0], ControllerChoice::ALL[4]] {
+        let mut spec = RunSpec::new(Scenario::ActuatorSensor, controller);
+        spec.plant = plant;
+        spec.gains_file = Some(gains_path.clone());
+        let through_fmus = fmus.run(&spec).expect("the FMU loop runs");
+        let mut config = SimConfig::new(spec.scenario, controller.kind, gains.clone());
+        config.params = plant;
+        config.faults = spec.faults;
+        let reference = sim::simulate(&config).expect("the native loop runs");
+        assert_eq!(through_fmus.termination, Termination::Completed);
+        assert!(same_end(&through_fmus.termination, &reference.termination));
+        if let Some(d) = first_difference(&through_fmus, &reference) {
+            panic!("{controller} on the coaxial airframe: {d}");
+        }
+        // And it is that airframe that flew: the hover speed of the 2.5 kg frame, not SPEC §2's.
+        let omega = through_fmus.samples[0].plant.omega_actual[0];
+        assert!((omega - plant.hover_speed()).abs() < 1e-6, "{omega}");
+    }
+}

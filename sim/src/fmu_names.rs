@@ -56,6 +56,16 @@ pub fn physical_parameters(params: &PlantParams) -> Vec<(String, ParameterValue)
     out
 }
 
+/// The controller FMU's plant parameters: the plant FMU's physical parameters except the motor
+/// lag (the design model has an ideal motor, SPEC §3), so that a master sets both FMUs to one
+/// airframe.
+pub fn controller_physical_parameters(params: &PlantParams) -> Vec<(String, ParameterValue)> {
+    physical_parameters(params)
+        .into_iter()
+        .filter(|(name, _)| name != "tau_motor")
+        .collect()
+}
+
 /// Every fault and disturbance of SPEC §2 under the plant FMU's names.
 pub fn fault_parameters(
     faults: &FaultConfig,

@@ -40,7 +40,7 @@ const GAINS_TOLERANCES: [&str; 6] = [
     "1e-10",
 ];
 
-const USAGE: &str = "usage: cargo xtask <paper [--out DIR] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
+const USAGE: &str = "usage: cargo xtask <paper [--out DIR] [--plant PLANT.toml --gains GAINS.toml] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
 | fmus [--update-model-descriptions] | native --scenario S --controller C --out FILE.csv [--duration D]>";
 
 fn main() {
@@ -58,15 +58,22 @@ fn run() -> Result<()> {
     std::env::set_current_dir(&root)?;
     match args.first().map(String::as_str) {
         Some("paper") => {
-            let out = match args.get(1).map(String::as_str) {
-                None => root.join("out/paper"),
-                Some("--out") => caller_dir.join(
-                    args.get(2)
-                        .ok_or_else(|| anyhow::anyhow!("--out needs a directory"))?,
-                ),
-                Some(other) => bail!("unknown argument `{other}`\n{USAGE}"),
-            };
-            paper::run(&root, &out)
+            let mut out = root.join("out/paper");
+            let mut airframe = Vec::new();
+            let mut it = args[1..].iter();
+            while let Some(flag) = it.next() {
+                let value = it
+                    .next()
+                    .map(|v| caller_dir.join(v))
+                    .ok_or_else(|| anyhow::anyhow!("{flag} needs a path\n{USAGE}"))?;
+                match flag.as_str() {
+                    "--out" => out = value,
+                    // Passed on to `octoftc paper`: the airframe and its gains (issue 12).
+                    "--plant" | "--gains" => airframe.extend([flag.into(), value.into_os_string()]),
+                    other => bail!("unknown argument `{other}`\n{USAGE}"),
+                }
+            }
+            paper::run(&root, &out, &airframe)
         }
         Some("test") => suite::run(&root),
         Some("gains") => {

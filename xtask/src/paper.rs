@@ -1,4 +1,5 @@
-//! `cargo xtask paper [--out DIR]`: the paper's §V-B study end to end through the FMUs.
+//! `cargo xtask paper [--out DIR] [--plant FILE --gains FILE]`: the paper's §V-B study end to end
+//! through the FMUs, on SPEC §2's airframe or on the plant file's (with gains designed for it).
 //!
 //! Installs what a fresh machine lacks (a C compiler for the importer's logger shim, the font
 //! the figures are drawn with), builds and packages the FMUs (`cargo xtask fmus`), builds the
@@ -17,7 +18,8 @@ use crate::{fmus, setup};
 /// ab_glyph: no fontconfig/freetype).
 pub const PACKAGES: &[&str] = &["gcc", "fonts-dejavu-core"];
 
-pub fn run(root: &Path, out: &Path) -> Result<()> {
+/// `airframe`: extra `octoftc paper` arguments (`--plant FILE --gains FILE`), usually none.
+pub fn run(root: &Path, out: &Path, airframe: &[std::ffi::OsString]) -> Result<()> {
     setup::ensure_debian_packages(PACKAGES)?;
     let written = fmus::run(root, false)?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
@@ -39,6 +41,7 @@ pub fn run(root: &Path, out: &Path) -> Result<()> {
         .arg("--out")
         .arg(out)
         .arg("--force")
+        .args(airframe)
         .current_dir(root)
         .status()
         .with_context(|| format!("cannot run {}", binary.display()))?;
