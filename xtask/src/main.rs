@@ -41,7 +41,7 @@ const GAINS_TOLERANCES: [&str; 6] = [
 ];
 
 const USAGE: &str = "usage: cargo xtask <paper [--out DIR] [--plant PLANT.toml --gains GAINS.toml] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
-| fmus [--update-model-descriptions] | native --scenario S --controller C --out FILE.csv [--duration D]>";
+| fmus [--update-model-descriptions] [--plant PLANT.toml] | native --scenario S --controller C --out FILE.csv [--duration D]>";
 
 fn main() {
     if let Err(e) = run() {
@@ -110,12 +110,41 @@ fn run() -> Result<()> {
             Ok(())
         }
         Some("fmus") => {
-            let update = match args.get(1).map(String::as_str) {
-                None => false,
-                Some("--update-model-descriptions") => true,
-                Some(other) => bail!("unknown argument `{other}`\n{USAGE}"),
-            };
-            fmus::run(&root, update).map(|_| ())
+            let (mut update, mut plant) = (false, None);
+            let mut it = args[1..].iter();
+            while let Some(flag) = it.next() {
+                match flag.as_str() {
+                    "--update-model-descriptions" => update = true,
+                    "--plant" => {
+                        let path = it
+                            .next()
+                            .map(|v| caller_dir.join(v))
+                            .ok_or_else(|| anyhow::anyhow!("--plant needs a path\n{USAGE}"))?;
+                        plant = Some(path);
+                    }
+                    other => bail!("unknown argument `{other}`\n{USAGE}"),
+                }
+            }
+            // Read the plant file first: a bad one fails before the FMUs are built.
+            let airframe = plant
+                .map(|path| -> Result<(String, octorotor::PlantParams)> {
+                    let params = octorotor::PlantParams::from_toml_file(&path)?;
+                    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+                    Ok((stem.into_owned(), params))
+                })
+                .transpose()?;
+            let written = fmus::run(&root, update)?;
+            if let Some((name, params)) = &airframe {
+                let ssp = written[0].with_file_name("octoftc.ssp");
+                ssp::write_with(
+                    &written[0],
+                    &written[1],
+                    &ssp,
+                    Some((name.as_str(), params)),
+                )?;
+                println!("wrote {} with resources/{name}.ssv", ssp.display());
+            }
+            Ok(())
         }
         Some("native") => {
             let mut native_args = native::parse(&args[1..])?;

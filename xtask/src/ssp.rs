@@ -128,23 +128,56 @@ pub fn ssd(plant_fmu: &str, controller_fmu: &str) -> String {
 
 /// `<scenario>.ssv`: every plant parameter of the scenario (`sim::fmu_names`), no Booleans.
 pub fn ssv(scenario: Scenario) -> String {
+    let plant: Vec<(&str, String, ParameterValue)> = scenario
+        .plant_parameters()
+        .into_iter()
+        .map(|(n, v)| (PLANT, n, v))
+        .collect();
+    parameter_set(scenario.name(), scenario.description(), &plant)
+}
+
+/// `<name>.ssv` for an airframe (`cargo xtask fmus --plant FILE`): its physical parameters on the
+/// plant and the controller's model of them, so that any SSP master loads that airframe.
+pub fn airframe_ssv(name: &str, params: &octorotor::PlantParams) -> String {
+    let mut values: Vec<(&str, String, ParameterValue)> =
+        sim::fmu_names::physical_parameters(params)
+            .into_iter()
+            .map(|(n, v)| (PLANT, n, v))
+            .collect();
+    values.extend(
+        sim::fmu_names::controller_physical_parameters(params)
+            .into_iter()
+            .map(|(n, v)| (CONTROLLER, n, v)),
+    );
+    parameter_set(
+        name,
+        &format!("the airframe of {name}.toml on both FMUs (pair it with gains designed for it)"),
+        &values,
+    )
+}
+
+fn parameter_set(
+    name: &str,
+    description: &str,
+    values: &[(&str, String, ParameterValue)],
+) -> String {
     let mut x = String::new();
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     x.push_str(&format!(
         "<ssv:ParameterSet xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" version=\"1.0\" name=\"{}\" description=\"{}\">\n",
-        scenario.name(),
-        escape(scenario.description())
+        escape(name),
+        escape(description)
     ));
     x.push_str("  <ssv:Parameters>\n");
-    for (name, value) in scenario.plant_parameters() {
+    for (component, name, value) in values {
         let typed = match value {
             // `{:?}` is the shortest text that reads back as the same f64 (xs:double).
             ParameterValue::Real(v) => format!("<ssv:Real value=\"{v:?}\"/>"),
             ParameterValue::Integer(i) => format!("<ssv:Integer value=\"{i}\"/>"),
         };
         x.push_str(&format!(
-            "    <ssv:Parameter name=\"{PLANT}.{}\">{typed}</ssv:Parameter>\n",
-            escape(&name)
+            "    <ssv:Parameter name=\"{component}.{}\">{typed}</ssv:Parameter>\n",
+            escape(name)
         ));
     }
     x.push_str("  </ssv:Parameters>\n");
@@ -154,6 +187,16 @@ pub fn ssv(scenario: Scenario) -> String {
 
 /// Writes `out` (the .ssp) from the two packaged FMUs.
 pub fn write(plant_fmu: &Path, controller_fmu: &Path, out: &Path) -> Result<()> {
+    write_with(plant_fmu, controller_fmu, out, None)
+}
+
+/// [`write`], with `resources/<name>.ssv` for an airframe when given.
+pub fn write_with(
+    plant_fmu: &Path,
+    controller_fmu: &Path,
+    out: &Path,
+    airframe: Option<(&str, &octorotor::PlantParams)>,
+) -> Result<()> {
     let name = |p: &Path| -> Result<String> {
         Ok(p.file_name()
             .context("an FMU path has a file name")?
@@ -175,6 +218,12 @@ pub fn write(plant_fmu: &Path, controller_fmu: &Path, out: &Path) -> Result<()> 
         entries.push((
             format!("resources/{}.ssv", scenario.name()),
             ssv(scenario).into_bytes(),
+        ));
+    }
+    if let Some((name, params)) = airframe {
+        entries.push((
+            format!("resources/{name}.ssv"),
+            airframe_ssv(name, params).into_bytes(),
         ));
     }
     let mut buffer = Cursor::new(Vec::new());
@@ -234,6 +283,21 @@ mod tests {
             text.matches("<ssv:Parameter ").count(),
             Scenario::ActuatorSensor.plant_parameters().len()
         );
+    }
+
+    #[test]
+    fn an_airframe_set_carries_its_parameters_on_both_fmus() {
+        let params = octorotor::PlantParams {
+            m: 2.5,
+            geometry: octorotor::Geometry::Coaxial,
+            ..Default::default()
+        };
+        let text = airframe_ssv("x8", &params);
+        assert!(text.contains("<ssv:Parameter name=\"plant.m\"><ssv:Real value=\"2.5\"/>"));
+        assert!(text.contains("<ssv:Parameter name=\"ftc.m\"><ssv:Real value=\"2.5\"/>"));
+        assert!(text.contains("<ssv:Parameter name=\"plant.geometry\"><ssv:Integer value=\"2\"/>"));
+        assert!(text.contains("<ssv:Parameter name=\"ftc.geometry\"><ssv:Integer value=\"2\"/>"));
+        assert!(text.contains("plant.tau_motor") && !text.contains("ftc.tau_motor"));
     }
 
     #[test]
