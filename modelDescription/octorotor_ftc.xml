@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OctorotorFtc" guid="{49e9009f-35c9-5b81-4c25-78775598b794}" description="Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation observer, linear feedback, fault compensation, adaptive integral sliding mode and control allocation; also FTC-I, FTC-II and a nominal controller" author="octoftc" version="0.1.0" generationTool="fmi2 (octoftc) 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OctorotorFtc" guid="{44a7f26f-d670-225f-f34b-e610784733b1}" description="Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation observer, linear feedback, fault compensation, adaptive integral sliding mode and control allocation; also FTC-I, FTC-II and a nominal controller" author="octoftc" version="0.1.0" generationTool="fmi2 (octoftc) 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="octorotor_ftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -357,8 +357,8 @@
       <Real unit="rad/s" min="0" nominal="800" start="800"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="geometry" valueReference="4100" description="Rotor map of the allocation: 0 = B_Ω as printed in (49), 1 = the true 45° star" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="geometry" valueReference="4100" description="Rotor map of the allocation: 0 = B_Ω as printed in (49), 1 = the true 45° star, 2 = coaxial X8" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
     <!-- index 77 -->
     <ScalarVariable name="gamma_scale" valueReference="5000" description="Multiplies the gains file&apos;s Γ (1 = as designed; otherwise logged as uncertified)" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OctorotorPlant" guid="{7aaa545a-8b9b-4388-1023-9680202f12cf}" description="Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts (SPEC §2): rotor speeds in, measurements and the true signals out" author="octoftc" version="0.1.0" generationTool="fmi2 (octoftc) 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OctorotorPlant" guid="{dbbcfb90-2f7b-19f5-df22-0a04c9d51e2d}" description="Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts (SPEC §2): rotor speeds in, measurements and the true signals out" author="octoftc" version="0.1.0" generationTool="fmi2 (octoftc) 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="octorotor_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -333,8 +333,8 @@
       <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="geometry" valueReference="2100" description="Rotor map: 0 = B_Ω exactly as printed in (49) (default), 1 = the true 45° star" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="geometry" valueReference="2100" description="Rotor map: 0 = B_Ω exactly as printed in (49) (default), 1 = the true 45° star, 2 = coaxial X8 (four arms, upper and lower rotor of opposite spin)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
     <!-- index 71 -->
     <ScalarVariable name="x0[1]" valueReference="2200" description="Initial x position" causality="parameter" variability="fixed" initial="exact">
