@@ -148,7 +148,7 @@ fn bad_parameters_are_refused_at_initialization_by_name() {
         assert!(fmu.plant.is_none(), "{name}: nothing was initialised");
     }
     let mut fmu = PlantFmu::new(&info()).unwrap();
-    set(&mut fmu, "geometry", ParameterValue::Integer(2));
+    set(&mut fmu, "geometry", ParameterValue::Integer(3)); // 0–2 are geometries
     let err = fmu.exit_initialization(&mut Log::silent()).unwrap_err();
     assert!(err.message.contains("`geometry`"), "{err}");
 }

@@ -88,17 +88,24 @@ mod tests {
     use crate::geometry::{PerRotor, RotorMap};
 
     #[test]
-    fn hover_is_an_equilibrium() {
-        let params = PlantParams::default();
-        let map = RotorMap::new(&params);
-        let body = RigidBody::new(&params);
-        let omega = PerRotor::repeat(params.hover_speed());
-        let wrench = map.wrench(&omega.map(|w| w * w));
-        let mut s = State::zeros();
-        s[index::Z] = 2.0;
-        s[index::PSI] = 0.7; // any yaw is a hover
-        let ds = body.derivative(&s, &wrench, map.residual_speed(&omega), &Vector3::zeros());
-        assert!(ds.abs().max() < 1e-12, "{ds}");
+    fn hover_is_an_equilibrium_in_every_geometry() {
+        for geometry in crate::Geometry::ALL {
+            let params = PlantParams {
+                geometry,
+                ..Default::default()
+            };
+            let map = RotorMap::new(&params);
+            let body = RigidBody::new(&params);
+            let omega = PerRotor::repeat(params.hover_speed());
+            let wrench = map.wrench(&omega.map(|w| w * w));
+            let mut s = State::zeros();
+            s[index::Z] = 2.0;
+            s[index::PSI] = 0.7; // any yaw is a hover
+            let omega_d = map.residual_speed(&omega);
+            assert_eq!(omega_d, 0.0, "{geometry:?}: equal speeds cancel in Ω_d");
+            let ds = body.derivative(&s, &wrench, omega_d, &Vector3::zeros());
+            assert!(ds.abs().max() < 1e-12, "{geometry:?}: {ds}");
+        }
     }
 
     #[test]
