@@ -57,8 +57,8 @@ const GAINS_TOLERANCES: [&str; 6] = [
     "1e-10",
 ];
 
-const USAGE: &str = "usage: cargo xtask <paper [--out DIR] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
-| fmus [--platform linux64,win64|all] [--update-model-descriptions] | wine-test | native --scenario S --controller C --out FILE.csv [--duration D] | cluster-test>";
+const USAGE: &str = "usage: cargo xtask <paper [--out DIR] [--plant PLANT.toml --gains GAINS.toml] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
+| fmus [--platform linux64,win64|all] [--update-model-descriptions] [--plant PLANT.toml] | wine-test | native --scenario S --controller C --out FILE.csv [--duration D] | cluster-test>";
 
 fn main() {
     if let Err(e) = run() {
@@ -75,15 +75,22 @@ fn run() -> Result<()> {
     std::env::set_current_dir(&root)?;
     match args.first().map(String::as_str) {
         Some("paper") => {
-            let out = match args.get(1).map(String::as_str) {
-                None => root.join("out/paper"),
-                Some("--out") => caller_dir.join(
-                    args.get(2)
-                        .ok_or_else(|| anyhow::anyhow!("--out needs a directory"))?,
-                ),
-                Some(other) => bail!("unknown argument `{other}`\n{USAGE}"),
-            };
-            paper::run(&root, &out)
+            let mut out = root.join("out/paper");
+            let mut airframe = Vec::new();
+            let mut it = args[1..].iter();
+            while let Some(flag) = it.next() {
+                let value = it
+                    .next()
+                    .map(|v| caller_dir.join(v))
+                    .ok_or_else(|| anyhow::anyhow!("{flag} needs a path\n{USAGE}"))?;
+                match flag.as_str() {
+                    "--out" => out = value,
+                    // Passed on to `octoftc paper`: the airframe and its gains (issue 12).
+                    "--plant" | "--gains" => airframe.extend([flag.into(), value.into_os_string()]),
+                    other => bail!("unknown argument `{other}`\n{USAGE}"),
+                }
+            }
+            paper::run(&root, &out, &airframe)
         }
         Some("test") => suite::run(&root),
         #[cfg(unix)]
@@ -124,7 +131,7 @@ fn run() -> Result<()> {
             Ok(())
         }
         Some("fmus") => {
-            let (mut update, mut platforms) = (false, Platform::defaults()?);
+            let (mut update, mut platforms, mut plant) = (false, Platform::defaults()?, None);
             let mut it = args[1..].iter();
             while let Some(flag) = it.next() {
                 match flag.as_str() {
@@ -137,10 +144,36 @@ fn run() -> Result<()> {
                         })?;
                         platforms = Platform::parse_list(list)?;
                     }
+                    "--plant" => {
+                        let path = it
+                            .next()
+                            .map(|v| caller_dir.join(v))
+                            .ok_or_else(|| anyhow::anyhow!("--plant needs a path\n{USAGE}"))?;
+                        plant = Some(path);
+                    }
                     other => bail!("unknown argument `{other}`\n{USAGE}"),
                 }
             }
-            fmus::run(&root, &platforms, update).map(|_| ())
+            // Read the plant file first: a bad one fails before the FMUs are built.
+            let airframe = plant
+                .map(|path| -> Result<(String, octorotor::PlantParams)> {
+                    let params = octorotor::PlantParams::from_toml_file(&path)?;
+                    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+                    Ok((stem.into_owned(), params))
+                })
+                .transpose()?;
+            let written = fmus::run(&root, &platforms, update)?;
+            if let Some((name, params)) = &airframe {
+                let ssp = written[0].with_file_name("octoftc.ssp");
+                ssp::write_with(
+                    &written[0],
+                    &written[1],
+                    &ssp,
+                    Some((name.as_str(), params)),
+                )?;
+                println!("wrote {} with resources/{name}.ssv", ssp.display());
+            }
+            Ok(())
         }
         Some("native") => {
             let mut native_args = native::parse(&args[1..])?;

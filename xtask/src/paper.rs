@@ -1,4 +1,5 @@
-//! `cargo xtask paper [--out DIR]`: the paper's §V-B study end to end through the FMUs.
+//! `cargo xtask paper [--out DIR] [--plant FILE --gains FILE]`: the paper's §V-B study end to end
+//! through the FMUs, on SPEC §2's airframe or on the plant file's (with gains designed for it).
 //!
 //! Installs what a fresh machine lacks (a C compiler for the importer's logger shim, the font
 //! the figures are drawn with), builds and packages the FMUs for every platform (`cargo xtask
@@ -36,7 +37,8 @@ pub fn build(root: &Path) -> Result<(Vec<std::path::PathBuf>, std::path::PathBuf
     Ok((written, fmus::target_dir(root).join("release/octoftc")))
 }
 
-pub fn run(root: &Path, out: &Path) -> Result<()> {
+/// `airframe`: extra `octoftc paper` arguments (`--plant FILE --gains FILE`), usually none.
+pub fn run(root: &Path, out: &Path, airframe: &[std::ffi::OsString]) -> Result<()> {
     let (written, binary) = build(root)?;
     let status = Command::new(&binary)
         .arg("paper")
@@ -47,6 +49,7 @@ pub fn run(root: &Path, out: &Path) -> Result<()> {
         .arg("--out")
         .arg(out)
         .arg("--force")
+        .args(airframe)
         .current_dir(root)
         .status()
         .with_context(|| format!("cannot run {}", binary.display()))?;
