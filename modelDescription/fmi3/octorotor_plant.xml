@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="OctorotorPlant" instantiationToken="{7aaa545a-8b9b-4388-1023-9680202f12cf}" description="Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts (SPEC §2): rotor speeds in, measurements and the true signals out" author="octoftc" version="0.1.0" generationTool="fmi2 (octoftc) 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="OctorotorPlant" instantiationToken="{dbbcfb90-2f7b-19f5-df22-0a04c9d51e2d}" description="Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts (SPEC §2): rotor speeds in, measurements and the true signals out" author="octoftc" version="0.1.0" generationTool="fmi2 (octoftc) 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="octorotor_plant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -87,7 +87,7 @@
     <Float64 name="l" valueReference="1800" description="Arm length (must be &gt; 0)" causality="parameter" variability="fixed" unit="m" min="0" initial="exact" start="0.4"/>
     <Float64 name="Omega_max" valueReference="1900" description="Largest rotor speed; commands are clamped to [0, Omega_max]; must exceed the hover speed √(m g / (8 b))" causality="parameter" variability="fixed" unit="rad/s" min="0" nominal="800" initial="exact" start="800"/>
     <Float64 name="tau_motor" valueReference="2000" description="Time constant of the first-order motor lag; 0 = ideal motor, as in the paper" causality="parameter" variability="fixed" unit="s" min="0" initial="exact" start="0"/>
-    <Int32 name="geometry" valueReference="2100" description="Rotor map: 0 = B_Ω exactly as printed in (49) (default), 1 = the true 45° star" causality="parameter" variability="fixed" min="0" max="1" initial="exact" start="0"/>
+    <Int32 name="geometry" valueReference="2100" description="Rotor map: 0 = B_Ω exactly as printed in (49) (default), 1 = the true 45° star, 2 = coaxial X8 (four arms, upper and lower rotor of opposite spin)" causality="parameter" variability="fixed" min="0" max="2" initial="exact" start="0"/>
     <Float64 name="x0" valueReference="2200" description="Initial {x position, y position, altitude z, roll angle φ, pitch angle θ, yaw angle ψ, velocity ẋ, velocity ẏ, vertical velocity ż, roll rate p, pitch rate q, yaw rate r} (element units: m, m, m, rad, rad, rad, m/s, m/s, m/s, rad/s, rad/s, rad/s)" causality="parameter" variability="fixed" initial="exact" start="0 0 0 0 0 0 0 0 0 0 0 0">
       <Dimension start="12"/>
     </Float64>

@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand};
 use octoftc::evaluate::{GainsInfo, evaluate_streaming};
 use octoftc::output::{self, MetricsJson, OutputDir, RunInfo};
 use octoftc::sweep::{self, Mode, Success, Sweep};
-use octoftc::{ClosedLoopFmus, ControllerChoice, RunSpec, figures, paper, params};
+use octoftc::{ClosedLoopFmus, ControllerChoice, RunSpec, paper, params};
 use octorotor::PlantParams;
 use sim::Scenario;
 

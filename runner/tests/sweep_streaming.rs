@@ -53,6 +53,7 @@ fn check_against_the_buffered_pipeline(args: &[&str], params: &[&str], mode: Mod
             max_rms_angle: 0.05,
         },
         gains_file: None,
+        plant: octorotor::PlantParams::default(),
     };
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines[0], sweep.header());
