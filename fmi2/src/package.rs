@@ -401,7 +401,7 @@ mod tests {
         let d = tempfile::tempdir().unwrap();
         let cases: [fn(&mut FmuContents); 4] = [
             |c| c.binaries.clear(),
-            |c| c.binaries[1].platform = "linux64".into(),
+            |c| c.binaries[1] = c.binaries[0].clone(),
             |c| {
                 c.binaries[1].path.set_extension("exe");
             },

@@ -119,7 +119,8 @@ pub fn run(root: &Path) -> Result<()> {
         }
     };
     let mut cargo_test = Command::new(&cargo);
-    cargo_test.args(["test", "--workspace"]);
+    // Every failing test binary reported, not only the first.
+    cargo_test.args(["test", "--workspace", "--no-fail-fast"]);
     with_fmus(&mut cargo_test);
     stage("cargo test", &mut cargo_test, is_summary)?;
     // The seeded fuzz smoke run (docs/reliability.md): after the tests, which built the
