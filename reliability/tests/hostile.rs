@@ -83,8 +83,16 @@ fn stopped(s: &mut Slave, out_vrs: &[u32], status: i32) -> End {
         "outputs after a refused step"
     );
     if status == abi::DISCARD {
+        // The FMU's clock is the end of its last step, t_{k-1} + h; the master's is k·h. They
+        // agree to SPEC §9's clock tolerance, not always to the bit (which one a run hits
+        // depends on the step it stops at).
         let (r, t) = s.last_successful_time();
-        assert_eq!((r, t), (abi::OK, s.time), "last successful time = t_k");
+        assert_eq!(r, abi::OK, "fmi2GetRealStatus(fmi2LastSuccessfulTime)");
+        assert!(
+            (t - s.time).abs() <= 1e-9 * s.time.abs().max(1.0),
+            "last successful time {t} is not t_k = {}",
+            s.time
+        );
     }
     End::Stopped {
         status,
