@@ -89,3 +89,62 @@ impl Drop for OwnedProcess {
         }
     }
 }
+
+/// Makes this process the reaper of its orphaned descendants (Linux `PR_SET_CHILD_SUBREAPER`):
+/// a process an owned one double-forks (Slurm's job steps, Wine's `winedevice.exe` services)
+/// becomes a child of xtask when its parent exits, so [`reap_adopted`] can stop it by its pid.
+pub fn become_subreaper() -> Result<()> {
+    // SAFETY: prctl with PR_SET_CHILD_SUBREAPER takes one integer argument.
+    if unsafe { libc::prctl(libc::PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) } != 0 {
+        bail!(
+            "cannot become a child subreaper: {}",
+            std::io::Error::last_os_error()
+        );
+    }
+    Ok(())
+}
+
+/// Kills and reaps this process's children that it did not start itself: the descendants
+/// adopted as subreaper (zombies of finished ones included). Called after every child it
+/// started was waited for, so each child left is one of those.
+pub fn reap_adopted() -> Result<()> {
+    let start = Instant::now();
+    loop {
+        let adopted = children_of(std::process::id())?;
+        if adopted.is_empty() {
+            return Ok(());
+        }
+        if start.elapsed() > STOP_LIMIT {
+            bail!("processes {adopted:?} would not exit");
+        }
+        for pid in adopted {
+            // SAFETY: pid is our child and not reaped yet, so it is not reused before waitpid.
+            unsafe {
+                libc::kill(pid, libc::SIGKILL);
+                libc::waitpid(pid, std::ptr::null_mut(), 0);
+            }
+        }
+    }
+}
+
+/// The pids whose parent is `parent`, from /proc/PID/stat.
+fn children_of(parent: u32) -> Result<Vec<libc::pid_t>> {
+    let mut children = Vec::new();
+    for entry in std::fs::read_dir("/proc")?.flatten() {
+        let Some(pid) = entry.file_name().to_str().and_then(|s| s.parse().ok()) else {
+            continue;
+        };
+        let Ok(stat) = std::fs::read_to_string(entry.path().join("stat")) else {
+            continue; // exited meanwhile
+        };
+        // "pid (comm) state ppid ...": comm may contain spaces, so split after the last ')'.
+        let ppid = stat
+            .rsplit_once(')')
+            .and_then(|(_, rest)| rest.split_whitespace().nth(1))
+            .and_then(|p| p.parse::<u32>().ok());
+        if ppid == Some(parent) {
+            children.push(pid);
+        }
+    }
+    Ok(children)
+}

@@ -22,7 +22,7 @@ use std::process::Command;
 use std::time::Instant;
 
 use crate::compare::{self, Agreement};
-use crate::owned::OwnedProcess;
+use crate::owned::{self, OwnedProcess};
 use crate::platform::WIN64;
 use crate::{cross, fmus, interrupt, paper, setup};
 
@@ -83,12 +83,33 @@ pub fn windows_path(path: &Path) -> String {
 
 struct Wine {
     prefix: PathBuf,
-    _server: OwnedProcess,
+    server: OwnedProcess,
+}
+
+impl Drop for Wine {
+    /// Wine's own services (`winedevice.exe`, started by the first program in a prefix) outlive
+    /// the programs and would hold the stage's output pipes open: the server ends every client
+    /// of this prefix (`wineserver -k`, to our server), then the server is stopped by its pid,
+    /// then whatever was orphaned to xtask (the subreaper) is killed by its pid.
+    fn drop(&mut self) {
+        let _ = self
+            .env(&mut Command::new(WINESERVER))
+            .arg("-k")
+            .stdin(std::process::Stdio::null())
+            .status();
+        if let Err(e) = self.server.stop() {
+            eprintln!("xtask: {e:#}");
+        }
+        if let Err(e) = owned::reap_adopted() {
+            eprintln!("xtask: {e:#}");
+        }
+    }
 }
 
 impl Wine {
     /// A Wine server of our own for `prefix`, in the foreground, so its pid is ours.
     fn start(prefix: &Path) -> Result<Wine> {
+        owned::become_subreaper()?;
         std::fs::create_dir_all(prefix)?;
         let mut server = OwnedProcess::spawn(
             "wineserver",
@@ -105,7 +126,7 @@ impl Wine {
         }
         Ok(Wine {
             prefix: prefix.to_path_buf(),
-            _server: server,
+            server,
         })
     }
 
@@ -122,7 +143,10 @@ impl Wine {
     /// `wine64 program args…`, checked.
     fn run(&self, program: &Path, args: &[String], extra_env: &[(&str, String)]) -> Result<()> {
         let mut command = Command::new(WINE);
-        self.env(&mut command).arg(program).args(args);
+        self.env(&mut command)
+            .arg(program)
+            .args(args)
+            .stdin(std::process::Stdio::null());
         for (k, v) in extra_env {
             command.env(k, v);
         }

@@ -15,7 +15,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use crate::interrupt;
-use crate::owned::OwnedProcess;
+use crate::owned::{self, OwnedProcess};
 
 /// The node's name in slurm.conf (slurmd is started with `-N` so the host's name does not matter).
 const NODE: &str = "octoftc";
@@ -45,13 +45,7 @@ impl Cluster {
     /// Writes the configuration into `dir` (which must exist), starts the daemons and waits
     /// until the node is idle.
     pub fn start(dir: &Path) -> Result<Cluster> {
-        // SAFETY: prctl with PR_SET_CHILD_SUBREAPER takes one integer argument.
-        if unsafe { libc::prctl(libc::PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) } != 0 {
-            bail!(
-                "cannot become a child subreaper: {}",
-                std::io::Error::last_os_error()
-            );
-        }
+        owned::become_subreaper()?;
         let cpus: usize = command_output(&mut Command::new("nproc"))?
             .trim()
             .parse()
@@ -194,7 +188,7 @@ impl Cluster {
                 problems.push(format!("{e:#}"));
             }
         }
-        if let Err(e) = reap_adopted() {
+        if let Err(e) = owned::reap_adopted() {
             problems.push(format!("reaping job steps: {e:#}"));
         }
         if problems.is_empty() {
@@ -237,51 +231,6 @@ impl Drop for Cluster {
             eprintln!("cluster-test: {e:#}");
         }
     }
-}
-
-/// Kills and reaps this process's children that it did not start itself: the job steps and job
-/// processes adopted as subreaper (zombies of finished ones included). Called after every child
-/// it started was waited for, so each child left is one of those.
-fn reap_adopted() -> Result<()> {
-    let start = Instant::now();
-    loop {
-        let adopted = children_of(std::process::id())?;
-        if adopted.is_empty() {
-            return Ok(());
-        }
-        if start.elapsed() > STOP_LIMIT {
-            bail!("processes {adopted:?} would not exit");
-        }
-        for pid in adopted {
-            // SAFETY: pid is our child and not reaped yet, so it is not reused before waitpid.
-            unsafe {
-                libc::kill(pid, libc::SIGKILL);
-                libc::waitpid(pid, std::ptr::null_mut(), 0);
-            }
-        }
-    }
-}
-
-/// The pids whose parent is `parent`, from /proc/PID/stat.
-fn children_of(parent: u32) -> Result<Vec<libc::pid_t>> {
-    let mut children = Vec::new();
-    for entry in std::fs::read_dir("/proc")?.flatten() {
-        let Some(pid) = entry.file_name().to_str().and_then(|s| s.parse().ok()) else {
-            continue;
-        };
-        let Ok(stat) = std::fs::read_to_string(entry.path().join("stat")) else {
-            continue; // exited meanwhile
-        };
-        // "pid (comm) state ppid ...": comm may contain spaces, so split after the last ')'.
-        let ppid = stat
-            .rsplit_once(')')
-            .and_then(|(_, rest)| rest.split_whitespace().nth(1))
-            .and_then(|p| p.parse::<u32>().ok());
-        if ppid == Some(parent) {
-            children.push(pid);
-        }
-    }
-    Ok(children)
 }
 
 /// The configuration of the one-node cluster (facts measured with Debian's slurm-wlm 22.05 in
