@@ -92,7 +92,7 @@ fn null_pointers_are_errors_never_crashes() {
     let n = null_mut();
     unsafe {
         assert_eq!((api.do_step)(n, 0.0, 0.1, 1), ERROR);
-        assert_eq!((api.enter_init)(n), ERROR);
+        assert_eq!((api.enter_initialization_mode)(n), ERROR);
         assert_eq!((api.get_real)(n, null(), 0, null_mut()), ERROR);
         assert_eq!((api.set_fmu_state)(n, n), ERROR);
         assert_eq!((api.get_status)(n, 0, null_mut()), ERROR);
@@ -133,8 +133,14 @@ fn null_pointers_are_errors_never_crashes() {
             OK,
             "freeing NULL is a no-op"
         );
-        assert_eq!((api.serialized_size)(f.c, null_mut(), null_mut()), ERROR);
-        assert_eq!((api.deserialize)(f.c, null(), 10, null_mut()), ERROR);
+        assert_eq!(
+            (api.serialized_fmu_state_size)(f.c, null_mut(), null_mut()),
+            ERROR
+        );
+        assert_eq!(
+            (api.de_serialize_fmu_state)(f.c, null(), 10, null_mut()),
+            ERROR
+        );
         assert_eq!((api.get_real_status)(f.c, 2, null_mut()), ERROR);
         assert_eq!((api.set_debug_logging)(f.c, 1, 2, null()), ERROR);
         // nvr = 0 with NULL arrays is fine.
@@ -474,7 +480,9 @@ fn corrupt_truncated_or_foreign_state_buffers_are_rejected_unchanged() {
     // A too-small serialization buffer.
     let mut small = vec![0u8; good.len() - 1];
     assert_eq!(
-        unsafe { (api.serialize)(f.c, s, small.as_mut_ptr() as *mut c_char, small.len()) },
+        unsafe {
+            (api.serialize_fmu_state)(f.c, s, small.as_mut_ptr() as *mut c_char, small.len())
+        },
         ERROR
     );
     // A pointer that is not one of ours.
@@ -553,7 +561,7 @@ fn memory_that_is_not_an_instance_of_this_binary_is_refused() {
     unsafe {
         assert_eq!((api.do_step)(c, 0.0, 1e-3, 1), ERROR);
         assert_eq!((api.get_real)(c, &vr::X, 1, &mut x), ERROR);
-        assert_eq!((api.enter_init)(c), ERROR);
+        assert_eq!((api.enter_initialization_mode)(c), ERROR);
         (api.free_instance)(c);
     }
     assert!(

@@ -76,7 +76,7 @@ impl Fmu {
         let library = load(&binary)?;
         // SAFETY: the binary is an FMI 2.0 FMU by its modelDescription.xml; the table is
         // stored next to the library and dropped before it (field order of `Shared`).
-        let api = unsafe { Api::resolve(&library, &binary, cs)? };
+        let api = unsafe { crate::ffi::resolve(&library, &binary, cs)? };
         check_abi(&api, &binary)?;
 
         let no_nul = |what, s: &str| CString::new(s).map_err(|_| Error::NulInString { what });

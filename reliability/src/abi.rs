@@ -1,100 +1,38 @@
-//! The FMI 2.0 C ABI of one FMU binary, resolved with libloading: every function a
-//! Co-Simulation master can call, plus the layer's `fmi2rs_get_text`. Statuses are read as
-//! plain `c_int` (never as a Rust enum), so an out-of-range value returned by an FMU is a
-//! finding the harness reports, not undefined behaviour in the harness.
+//! The FMI 2.0 C ABI of one FMU binary: `fmi_abi`'s table of every function a Co-Simulation
+//! master can call (all of them must be there: these are our binaries), plus the layer's
+//! `fmi2rs_get_text`. Statuses are read as plain `c_int` (never as a Rust enum), so an
+//! out-of-range value returned by an FMU is a finding the harness reports, not undefined
+//! behaviour in the harness.
 
-use core::ffi::{c_char, c_int, c_void};
-use fmi2::types::fmi2CallbackFunctions;
+use core::ffi::{c_char, c_int};
+use fmi_abi::Complete;
 use libloading::Library;
 use std::ffi::CStr;
+use std::ops::Deref;
 use std::path::{Path, PathBuf};
 
-pub type C = *mut c_void;
-pub type State = *mut c_void;
+pub use fmi_abi::fmi2::{
+    CallbackFunctions, Component as C, DISCARD, ERROR, FATAL, FmuState as State, OK, PENDING,
+    WARNING, status_name,
+};
 
-pub const OK: i32 = 0;
-pub const WARNING: i32 = 1;
-pub const DISCARD: i32 = 2;
-pub const ERROR: i32 = 3;
-pub const FATAL: i32 = 4;
-pub const PENDING: i32 = 5;
+/// The layer's own export (`fmi2::ffi::text_kind`): not part of the standard.
+type GetText = unsafe extern "C" fn(c_int, *mut c_char, usize) -> usize;
 
-/// The status name, for messages.
-pub fn status_name(s: i32) -> &'static str {
-    match s {
-        OK => "fmi2OK",
-        WARNING => "fmi2Warning",
-        DISCARD => "fmi2Discard",
-        ERROR => "fmi2Error",
-        FATAL => "fmi2Fatal",
-        PENDING => "fmi2Pending",
-        _ => "(not an fmi2Status)",
-    }
-}
-
-type Status1 = unsafe extern "C" fn(C) -> c_int;
-type GetN<T> = unsafe extern "C" fn(C, *const u32, usize, *mut T) -> c_int;
-type SetN<T> = unsafe extern "C" fn(C, *const u32, usize, *const T) -> c_int;
-type StatusQ<T> = unsafe extern "C" fn(C, c_int, *mut T) -> c_int;
-
-/// Function table of one loaded FMU binary.
+/// Function table of one loaded FMU binary; derefs to the FMI 2.0 functions.
 pub struct Api {
     pub path: PathBuf,
-    pub get_types_platform: unsafe extern "C" fn() -> *const c_char,
-    pub get_version: unsafe extern "C" fn() -> *const c_char,
-    pub set_debug_logging: unsafe extern "C" fn(C, c_int, usize, *const *const c_char) -> c_int,
-    pub instantiate: unsafe extern "C" fn(
-        *const c_char,
-        c_int,
-        *const c_char,
-        *const c_char,
-        *const fmi2CallbackFunctions,
-        c_int,
-        c_int,
-    ) -> C,
-    pub free_instance: unsafe extern "C" fn(C),
-    pub setup_experiment: unsafe extern "C" fn(C, c_int, f64, f64, c_int, f64) -> c_int,
-    pub enter_initialization_mode: Status1,
-    pub exit_initialization_mode: Status1,
-    pub terminate: Status1,
-    pub reset: Status1,
-    pub get_real: GetN<f64>,
-    pub get_integer: GetN<c_int>,
-    pub get_boolean: GetN<c_int>,
-    pub get_string: GetN<*const c_char>,
-    pub set_real: SetN<f64>,
-    pub set_integer: SetN<c_int>,
-    pub set_boolean: SetN<c_int>,
-    pub set_string: SetN<*const c_char>,
-    pub get_fmu_state: unsafe extern "C" fn(C, *mut State) -> c_int,
-    pub set_fmu_state: unsafe extern "C" fn(C, State) -> c_int,
-    pub free_fmu_state: unsafe extern "C" fn(C, *mut State) -> c_int,
-    pub serialized_fmu_state_size: unsafe extern "C" fn(C, State, *mut usize) -> c_int,
-    pub serialize_fmu_state: unsafe extern "C" fn(C, State, *mut c_char, usize) -> c_int,
-    pub de_serialize_fmu_state: unsafe extern "C" fn(C, *const c_char, usize, *mut State) -> c_int,
-    pub get_directional_derivative: unsafe extern "C" fn(
-        C,
-        *const u32,
-        usize,
-        *const u32,
-        usize,
-        *const f64,
-        *mut f64,
-    ) -> c_int,
-    pub set_real_input_derivatives:
-        unsafe extern "C" fn(C, *const u32, usize, *const c_int, *const f64) -> c_int,
-    pub get_real_output_derivatives:
-        unsafe extern "C" fn(C, *const u32, usize, *const c_int, *mut f64) -> c_int,
-    pub do_step: unsafe extern "C" fn(C, f64, f64, c_int) -> c_int,
-    pub cancel_step: Status1,
-    pub get_status: StatusQ<c_int>,
-    pub get_real_status: StatusQ<f64>,
-    pub get_integer_status: StatusQ<c_int>,
-    pub get_boolean_status: StatusQ<c_int>,
-    pub get_string_status: StatusQ<*const c_char>,
-    pub get_text: unsafe extern "C" fn(c_int, *mut c_char, usize) -> usize,
+    functions: fmi_abi::fmi2::Functions<Complete>,
+    pub get_text: GetText,
     /// Kept last: the function pointers above are valid while the library is loaded.
     _lib: Library,
+}
+
+impl Deref for Api {
+    type Target = fmi_abi::fmi2::Functions<Complete>;
+    fn deref(&self) -> &Self::Target {
+        &self.functions
+    }
 }
 
 impl Api {
@@ -104,50 +42,16 @@ impl Api {
         // Rust's standard runtime.
         let lib = unsafe { Library::new(path) }
             .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
-        macro_rules! sym {
-            ($n:literal) => {
-                // SAFETY: the symbol has the FMI 2.0 signature declared in the field type.
-                *unsafe { lib.get(concat!($n, "\0").as_bytes()) }
-                    .map_err(|e| format!("{}: symbol {}: {e}", path.display(), $n))?
-            };
-        }
+        // SAFETY: an FMI 2.0 binary: its symbols have the standard's signatures.
+        let functions = unsafe { fmi_abi::fmi2::Functions::<Complete>::resolve(&lib) }
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        // SAFETY: the layer's text export has this signature (`fmi2::ffi`).
+        let get_text: GetText = *unsafe { lib.get(b"fmi2rs_get_text\0") }
+            .map_err(|e| format!("{}: symbol fmi2rs_get_text: {e}", path.display()))?;
         Ok(Api {
             path: path.to_path_buf(),
-            get_types_platform: sym!("fmi2GetTypesPlatform"),
-            get_version: sym!("fmi2GetVersion"),
-            set_debug_logging: sym!("fmi2SetDebugLogging"),
-            instantiate: sym!("fmi2Instantiate"),
-            free_instance: sym!("fmi2FreeInstance"),
-            setup_experiment: sym!("fmi2SetupExperiment"),
-            enter_initialization_mode: sym!("fmi2EnterInitializationMode"),
-            exit_initialization_mode: sym!("fmi2ExitInitializationMode"),
-            terminate: sym!("fmi2Terminate"),
-            reset: sym!("fmi2Reset"),
-            get_real: sym!("fmi2GetReal"),
-            get_integer: sym!("fmi2GetInteger"),
-            get_boolean: sym!("fmi2GetBoolean"),
-            get_string: sym!("fmi2GetString"),
-            set_real: sym!("fmi2SetReal"),
-            set_integer: sym!("fmi2SetInteger"),
-            set_boolean: sym!("fmi2SetBoolean"),
-            set_string: sym!("fmi2SetString"),
-            get_fmu_state: sym!("fmi2GetFMUstate"),
-            set_fmu_state: sym!("fmi2SetFMUstate"),
-            free_fmu_state: sym!("fmi2FreeFMUstate"),
-            serialized_fmu_state_size: sym!("fmi2SerializedFMUstateSize"),
-            serialize_fmu_state: sym!("fmi2SerializeFMUstate"),
-            de_serialize_fmu_state: sym!("fmi2DeSerializeFMUstate"),
-            get_directional_derivative: sym!("fmi2GetDirectionalDerivative"),
-            set_real_input_derivatives: sym!("fmi2SetRealInputDerivatives"),
-            get_real_output_derivatives: sym!("fmi2GetRealOutputDerivatives"),
-            do_step: sym!("fmi2DoStep"),
-            cancel_step: sym!("fmi2CancelStep"),
-            get_status: sym!("fmi2GetStatus"),
-            get_real_status: sym!("fmi2GetRealStatus"),
-            get_integer_status: sym!("fmi2GetIntegerStatus"),
-            get_boolean_status: sym!("fmi2GetBooleanStatus"),
-            get_string_status: sym!("fmi2GetStringStatus"),
-            get_text: sym!("fmi2rs_get_text"),
+            functions,
+            get_text,
             _lib: lib,
         })
     }

@@ -5,7 +5,7 @@
 //! every message is filed with the instance that sent it and nothing is global.
 
 use core::ffi::{c_char, c_int, c_void};
-use fmi2::types::fmi2CallbackFunctions;
+use fmi_abi::fmi2::CallbackFunctions;
 use std::cell::RefCell;
 use std::ffi::CStr;
 
@@ -58,7 +58,7 @@ unsafe extern "C" {
     fn reliability_c_logger(
         env: *mut c_void,
         instance: *const c_char,
-        status: fmi2::types::fmi2Status,
+        status: c_int,
         category: *const c_char,
         message: *const c_char,
         ...
@@ -96,12 +96,12 @@ pub unsafe extern "C" fn reliability_record_log(
 }
 
 /// Callbacks whose logger files messages into `sink` (or no logger at all).
-pub fn callbacks(sink: *const Sink, with_logger: bool) -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
+pub fn callbacks(sink: *const Sink, with_logger: bool) -> CallbackFunctions {
+    CallbackFunctions {
         logger: with_logger.then_some(reliability_c_logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: sink as *mut c_void,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: sink as *mut c_void,
     }
 }

@@ -7,7 +7,7 @@ use crate::abi::{self, C};
 use crate::fmu::Loaded;
 use crate::log::{self, Entry, Sink};
 use core::ffi::c_char;
-use fmi2::types::fmi2CallbackFunctions;
+use fmi_abi::fmi2::CallbackFunctions;
 use std::ffi::CString;
 
 /// One instance. Not `Sync`; `Send`, so each thread of the threads test owns its own.
@@ -15,7 +15,7 @@ pub struct Slave<'a> {
     pub fmu: &'a Loaded,
     c: C,
     sink: Box<Sink>,
-    _callbacks: Box<fmi2CallbackFunctions>,
+    _callbacks: Box<CallbackFunctions>,
     /// The FMU time as the master tracks it (t_k = k h, SPEC §9).
     pub time: f64,
 }

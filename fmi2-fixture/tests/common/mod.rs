@@ -3,7 +3,8 @@
 #![allow(dead_code, non_snake_case)]
 
 use core::ffi::{c_char, c_int, c_void};
-use fmi2::types::{fmi2CallbackFunctions, fmi2Status};
+use fmi_abi::Complete;
+use fmi_abi::fmi2::CallbackFunctions;
 use libloading::Library;
 use std::ffi::{CStr, CString};
 use std::path::PathBuf;
@@ -65,7 +66,7 @@ unsafe extern "C" {
     fn fixture_c_logger(
         env: *mut c_void,
         instance: *const c_char,
-        status: fmi2Status,
+        status: c_int,
         category: *const c_char,
         message: *const c_char,
         ...
@@ -122,63 +123,24 @@ pub unsafe extern "C" fn fixture_record_log(
 }
 
 pub type C = *mut c_void;
-type VrR = unsafe extern "C" fn(C, *const u32, usize, *mut f64) -> i32;
-type VrI = unsafe extern "C" fn(C, *const u32, usize, *mut i32) -> i32;
-type VrS = unsafe extern "C" fn(C, *const u32, usize, *mut *const c_char) -> i32;
-type SetR = unsafe extern "C" fn(C, *const u32, usize, *const f64) -> i32;
-type SetI = unsafe extern "C" fn(C, *const u32, usize, *const i32) -> i32;
-type SetS = unsafe extern "C" fn(C, *const u32, usize, *const *const c_char) -> i32;
-type Status1 = unsafe extern "C" fn(C) -> i32;
 
-/// Function table of the fixture, resolved once per test.
+/// The layer's own export (`fmi2::ffi::text_kind`): not part of the standard.
+type GetText = unsafe extern "C" fn(c_int, *mut c_char, usize) -> usize;
+
+/// Function table of the fixture (`fmi_abi`'s, all of it), resolved once per test; derefs to
+/// the FMI 2.0 functions.
 pub struct Api {
+    functions: fmi_abi::fmi2::Functions<Complete>,
+    pub get_text: GetText,
+    /// Kept last: the function pointers are valid while the library is loaded.
     _lib: Library,
-    pub get_types_platform: unsafe extern "C" fn() -> *const c_char,
-    pub get_version: unsafe extern "C" fn() -> *const c_char,
-    pub set_debug_logging: unsafe extern "C" fn(C, c_int, usize, *const *const c_char) -> i32,
-    pub instantiate: unsafe extern "C" fn(
-        *const c_char,
-        c_int,
-        *const c_char,
-        *const c_char,
-        *const fmi2CallbackFunctions,
-        c_int,
-        c_int,
-    ) -> C,
-    pub free_instance: unsafe extern "C" fn(C),
-    pub setup_experiment: unsafe extern "C" fn(C, c_int, f64, f64, c_int, f64) -> i32,
-    pub enter_init: Status1,
-    pub exit_init: Status1,
-    pub terminate: Status1,
-    pub reset: Status1,
-    pub get_real: VrR,
-    pub get_integer: VrI,
-    pub get_boolean: VrI,
-    pub get_string: VrS,
-    pub set_real: SetR,
-    pub set_integer: SetI,
-    pub set_boolean: SetI,
-    pub set_string: SetS,
-    pub get_fmu_state: unsafe extern "C" fn(C, *mut *mut c_void) -> i32,
-    pub set_fmu_state: unsafe extern "C" fn(C, *mut c_void) -> i32,
-    pub free_fmu_state: unsafe extern "C" fn(C, *mut *mut c_void) -> i32,
-    pub serialized_size: unsafe extern "C" fn(C, *mut c_void, *mut usize) -> i32,
-    pub serialize: unsafe extern "C" fn(C, *mut c_void, *mut c_char, usize) -> i32,
-    pub deserialize: unsafe extern "C" fn(C, *const c_char, usize, *mut *mut c_void) -> i32,
-    pub get_directional_derivative:
-        unsafe extern "C" fn(C, *const u32, usize, *const u32, usize, *const f64, *mut f64) -> i32,
-    pub set_real_input_derivatives:
-        unsafe extern "C" fn(C, *const u32, usize, *const i32, *const f64) -> i32,
-    pub get_real_output_derivatives:
-        unsafe extern "C" fn(C, *const u32, usize, *const i32, *mut f64) -> i32,
-    pub do_step: unsafe extern "C" fn(C, f64, f64, c_int) -> i32,
-    pub cancel_step: Status1,
-    pub get_status: unsafe extern "C" fn(C, c_int, *mut c_int) -> i32,
-    pub get_real_status: unsafe extern "C" fn(C, c_int, *mut f64) -> i32,
-    pub get_integer_status: unsafe extern "C" fn(C, c_int, *mut c_int) -> i32,
-    pub get_boolean_status: unsafe extern "C" fn(C, c_int, *mut c_int) -> i32,
-    pub get_string_status: unsafe extern "C" fn(C, c_int, *mut *const c_char) -> i32,
-    pub get_text: unsafe extern "C" fn(c_int, *mut c_char, usize) -> usize,
+}
+
+impl std::ops::Deref for Api {
+    type Target = fmi_abi::fmi2::Functions<Complete>;
+    fn deref(&self) -> &Self::Target {
+        &self.functions
+    }
 }
 
 /// `FMI2_FIXTURE_SO`, else `target/<profile>/libfmi2_fixture.so`, built once per test process
@@ -198,48 +160,13 @@ impl Api {
         let path = so_path();
         let lib = unsafe { Library::new(&path) }
             .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
-        macro_rules! sym {
-            ($n:literal) => {
-                *unsafe { lib.get(concat!($n, "\0").as_bytes()) }
-                    .unwrap_or_else(|e| panic!("symbol {}: {e}", $n))
-            };
-        }
+        let functions = unsafe { fmi_abi::fmi2::Functions::<Complete>::resolve(&lib) }
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let get_text: GetText = *unsafe { lib.get(b"fmi2rs_get_text\0") }
+            .unwrap_or_else(|e| panic!("symbol fmi2rs_get_text: {e}"));
         Api {
-            get_types_platform: sym!("fmi2GetTypesPlatform"),
-            get_version: sym!("fmi2GetVersion"),
-            set_debug_logging: sym!("fmi2SetDebugLogging"),
-            instantiate: sym!("fmi2Instantiate"),
-            free_instance: sym!("fmi2FreeInstance"),
-            setup_experiment: sym!("fmi2SetupExperiment"),
-            enter_init: sym!("fmi2EnterInitializationMode"),
-            exit_init: sym!("fmi2ExitInitializationMode"),
-            terminate: sym!("fmi2Terminate"),
-            reset: sym!("fmi2Reset"),
-            get_real: sym!("fmi2GetReal"),
-            get_integer: sym!("fmi2GetInteger"),
-            get_boolean: sym!("fmi2GetBoolean"),
-            get_string: sym!("fmi2GetString"),
-            set_real: sym!("fmi2SetReal"),
-            set_integer: sym!("fmi2SetInteger"),
-            set_boolean: sym!("fmi2SetBoolean"),
-            set_string: sym!("fmi2SetString"),
-            get_fmu_state: sym!("fmi2GetFMUstate"),
-            set_fmu_state: sym!("fmi2SetFMUstate"),
-            free_fmu_state: sym!("fmi2FreeFMUstate"),
-            serialized_size: sym!("fmi2SerializedFMUstateSize"),
-            serialize: sym!("fmi2SerializeFMUstate"),
-            deserialize: sym!("fmi2DeSerializeFMUstate"),
-            get_directional_derivative: sym!("fmi2GetDirectionalDerivative"),
-            set_real_input_derivatives: sym!("fmi2SetRealInputDerivatives"),
-            get_real_output_derivatives: sym!("fmi2GetRealOutputDerivatives"),
-            do_step: sym!("fmi2DoStep"),
-            cancel_step: sym!("fmi2CancelStep"),
-            get_status: sym!("fmi2GetStatus"),
-            get_real_status: sym!("fmi2GetRealStatus"),
-            get_integer_status: sym!("fmi2GetIntegerStatus"),
-            get_boolean_status: sym!("fmi2GetBooleanStatus"),
-            get_string_status: sym!("fmi2GetStringStatus"),
-            get_text: sym!("fmi2rs_get_text"),
+            functions,
+            get_text,
             _lib: lib,
         }
     }
@@ -263,16 +190,16 @@ pub struct Fmu<'a> {
     pub api: &'a Api,
     pub c: C,
     pub sink: Box<Sink>,
-    _callbacks: Box<fmi2CallbackFunctions>,
+    _callbacks: Box<CallbackFunctions>,
 }
 
-pub fn callbacks(sink: &Sink) -> Box<fmi2CallbackFunctions> {
-    Box::new(fmi2CallbackFunctions {
+pub fn callbacks(sink: &Sink) -> Box<CallbackFunctions> {
+    Box::new(CallbackFunctions {
         logger: Some(fixture_c_logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: sink as *const Sink as *mut c_void,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: sink as *const Sink as *mut c_void,
     })
 }
 
@@ -337,10 +264,10 @@ impl<'a> Fmu<'a> {
         }
     }
     pub fn enter(&self) -> i32 {
-        unsafe { (self.api.enter_init)(self.c) }
+        unsafe { (self.api.enter_initialization_mode)(self.c) }
     }
     pub fn exit(&self) -> i32 {
-        unsafe { (self.api.exit_init)(self.c) }
+        unsafe { (self.api.exit_initialization_mode)(self.c) }
     }
     pub fn step(&self, t: f64, h: f64) -> i32 {
         unsafe { (self.api.do_step)(self.c, t, h, 1) }
@@ -400,10 +327,13 @@ impl<'a> Fmu<'a> {
     }
     pub fn serialize(&self, s: *mut c_void) -> Vec<u8> {
         let mut n = 0usize;
-        assert_eq!(unsafe { (self.api.serialized_size)(self.c, s, &mut n) }, OK);
+        assert_eq!(
+            unsafe { (self.api.serialized_fmu_state_size)(self.c, s, &mut n) },
+            OK
+        );
         let mut b = vec![0u8; n];
         assert_eq!(
-            unsafe { (self.api.serialize)(self.c, s, b.as_mut_ptr() as *mut c_char, n) },
+            unsafe { (self.api.serialize_fmu_state)(self.c, s, b.as_mut_ptr() as *mut c_char, n) },
             OK
         );
         b
@@ -411,7 +341,7 @@ impl<'a> Fmu<'a> {
     pub fn deserialize(&self, b: &[u8]) -> Result<*mut c_void, i32> {
         let mut s = std::ptr::null_mut();
         match unsafe {
-            (self.api.deserialize)(self.c, b.as_ptr() as *const c_char, b.len(), &mut s)
+            (self.api.de_serialize_fmu_state)(self.c, b.as_ptr() as *const c_char, b.len(), &mut s)
         } {
             OK => Ok(s),
             e => Err(e),

@@ -30,7 +30,7 @@ use crate::binaries::{self, Which};
 use crate::fmu::Loaded;
 use crate::log::{self, Sink};
 use core::ffi::{c_char, c_int, c_void};
-use fmi2::types::fmi2CallbackFunctions;
+use fmi_abi::fmi2::CallbackFunctions;
 use fmi2_import::VarType;
 use std::collections::{HashMap, HashSet};
 use std::ffi::{CStr, CString};
@@ -145,7 +145,7 @@ struct Inst {
     c: C,
     name: String,
     sink: Box<Sink>,
-    _callbacks: Box<fmi2CallbackFunctions>,
+    _callbacks: Box<CallbackFunctions>,
     logger: bool,
     sh: Shadow,
     /// The instance's serialized state after the last call (None: unknown or fatal).
@@ -1040,7 +1040,7 @@ impl<'h> World<'h> {
         };
         let sink = Box::<Sink>::default();
         let cb = Box::new(log::callbacks(&*sink, callbacks == 2));
-        let functions: *const fmi2CallbackFunctions = if callbacks == 0 {
+        let functions: *const CallbackFunctions = if callbacks == 0 {
             core::ptr::null()
         } else {
             &*cb
