@@ -117,8 +117,16 @@ pub struct Metrics {
 
 /// One step of the largest |v|: a NaN sample makes it NaN (until a later sample is larger,
 /// as `f64::max` ignores NaN — kept so results stay as they were).
+///
+/// Written without `f64::max` (whose NaN handling costs a compare and a blend more) but with
+/// its results: `!(a <= m)` holds when |v| is larger, when |v| is NaN (the NaN is kept) and
+/// when m is NaN (the NaN is dropped, as `max` drops it); `max_abs_step_is_max_with_nan_kept`
+/// checks it against the formulation with `max`.
+#[inline]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // the NaN cases are the point, see above
 fn max_abs_step(m: f64, v: f64) -> f64 {
-    if v.is_nan() { f64::NAN } else { m.max(v.abs()) }
+    let a = v.abs();
+    if !(a <= m) { a } else { m }
 }
 
 /// Running sums of the tracking errors over one set of samples (the whole run, or t ≥ 5.5 s).
@@ -132,12 +140,18 @@ struct ErrorSums {
 
 impl ErrorSums {
     fn add(&mut self, s: &Sample) {
+        self.add_errors(&errors(s), &filtered_errors(s));
+    }
+
+    /// A sample given by its [`errors`] and [`filtered_errors`] (computed once for both sums).
+    #[inline]
+    fn add_errors(&mut self, errors: &[f64; 6], filtered: &[f64; 4]) {
         self.n += 1;
-        for (i, e) in errors(s).into_iter().enumerate() {
+        for (i, &e) in errors.iter().enumerate() {
             self.square[i] += e * e;
             self.largest[i] = max_abs_step(self.largest[i], e);
         }
-        for (i, e) in filtered_errors(s).into_iter().enumerate() {
+        for (i, &e) in filtered.iter().enumerate() {
             self.filtered_square[i] += e * e;
         }
     }
@@ -351,56 +365,80 @@ pub fn compute(
 /// tolerance the faults seen so far already imply (max|f| only grows). On a channel without a
 /// fault the staircase grows while the estimate error keeps decreasing (thousands of entries in
 /// a 25 s run), so it lives in a [`SpillStack`]: 64 kB in memory, the rest in a temporary file.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 struct SettleTracker {
-    /// (|error|, t of the next sample — NaN while it is the newest), errors strictly decreasing.
+    /// (|error|, t of the next sample), errors strictly decreasing from the bottom up and all
+    /// larger than `pending`.
     staircase: SpillStack,
+    /// The newest sample's |error| when it is a candidate, NaN when it is not (a candidate is
+    /// never NaN): it waits here for the next sample's time, and the next sample decides whether
+    /// it goes on the staircase or is dropped, so a decreasing error (the common case) costs one
+    /// comparison and one push.
+    pending: f64,
     /// The newest sample with a NaN error (a violation at any tolerance): t of the next sample.
     last_nan: Option<Option<f64>>,
-    /// The previous sample left an entry waiting for the time of the next one.
-    waiting: bool,
+    /// The previous sample's error was NaN: it waits for this sample's time.
+    nan_waiting: bool,
+}
+
+impl Default for SettleTracker {
+    fn default() -> Self {
+        SettleTracker {
+            staircase: SpillStack::default(),
+            pending: f64::NAN,
+            last_nan: None,
+            nan_waiting: false,
+        }
+    }
 }
 
 impl SettleTracker {
     /// Sample `t` with |error| `error`, max|f| so far `largest`.
     #[inline]
     fn push(&mut self, t: f64, error: f64, largest: f64) {
-        // The newest entries learn the time of the sample after them.
-        if self.waiting {
-            self.waiting = false;
-            if let Some(last) = self.staircase.last_mut()
-                && last.1.is_nan()
-            {
-                last.1 = t;
-            }
-            if let Some(None) = self.last_nan {
-                self.last_nan = Some(Some(t));
-            }
+        if self.nan_waiting {
+            self.nan_waiting = false;
+            self.last_nan = Some(Some(t));
         }
         if error.is_nan() {
+            // A NaN removes nothing: the waiting candidate stays a candidate.
+            let waiting = std::mem::replace(&mut self.pending, f64::NAN);
+            if !waiting.is_nan() {
+                self.staircase.push((waiting, t));
+            }
             self.last_nan = Some(None);
-            self.waiting = true;
+            self.nan_waiting = true;
             return;
         }
-        while self.staircase.last().is_some_and(|(e, _)| e <= error) {
-            self.staircase.pop();
+        let waiting = std::mem::replace(&mut self.pending, f64::NAN);
+        if waiting > error {
+            // Every step below it is larger still: nothing to pop.
+            self.staircase.push((waiting, t));
+        } else {
+            // The waiting candidate (if any) is dropped, and the steps it does not exceed.
+            while self.staircase.last().is_some_and(|(e, _)| e <= error) {
+                self.staircase.pop();
+            }
         }
         // Not a violation at the current tolerance, so at none to come (max|f| only grows;
-        // a NaN max|f| compares false, and then nothing is dropped).
-        let implied = 0.1 * largest;
-        if implied.is_nan() || error > implied {
-            self.staircase.push((error, f64::NAN));
-            self.waiting = true;
+        // with a NaN max|f| the comparison is false, and then nothing is dropped).
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // true for a NaN max|f|, see above
+        if !(error <= 0.1 * largest) {
+            self.pending = error;
         }
     }
 
     /// The time the run settled on this channel: the sample after the last violation, the
     /// first sample's time when nothing violated, None when the last sample violated.
     fn settled_at(&self, tolerance: f64, first_t: f64) -> Option<f64> {
-        let by_error = self
-            .staircase
-            .find_from_top(|&(e, _)| e > tolerance)
-            .map(|(_, next)| (!next.is_nan()).then_some(next));
+        // Some(None): the last sample violated (it has no next sample).
+        let by_error = if self.pending > tolerance {
+            Some(None)
+        } else {
+            self.staircase
+                .find_from_top(|&(e, _)| e > tolerance)
+                .map(|(_, next)| Some(next))
+        };
         // The later of the two violations decides; a later violation has a later next time,
         // and "no next sample" (None) is the latest of all.
         let later = |a: Option<f64>, b: Option<f64>| match (a, b) {
@@ -494,10 +532,11 @@ impl Accumulator {
     pub fn push(&mut self, s: &Sample) {
         self.n += 1;
         self.first_t.get_or_insert(s.t);
-        self.all.add(s);
+        let (errors, filtered) = (errors(s), filtered_errors(s));
+        self.all.add_errors(&errors, &filtered);
         let estimates = estimate_errors(s);
         if s.t >= AFTER_FAULT - 1e-9 {
-            self.after.add(s);
+            self.after.add_errors(&errors, &filtered);
             for (i, e) in estimates.into_iter().enumerate() {
                 self.estimate_square[i] += e * e;
             }
@@ -509,12 +548,14 @@ impl Accumulator {
             tracker.push(s.t, estimates[i].abs(), self.largest_fault[i]);
         }
         let x = &s.plant.x_true;
-        self.finite &= x.iter().chain(s.plant.y.iter()).all(|v| v.is_finite())
-            && s.controller
-                .u
-                .iter()
-                .chain(s.controller.omega_cmd.iter())
-                .all(|v| v.is_finite());
+        // v·0 is ±0 for a finite v and NaN for ±∞ or NaN, so one branch-free sum per vector
+        // gives `compute`'s verdict (`all(is_finite)`) at a fraction of its cost.
+        let non_finite = |v: &[f64]| v.iter().fold(0.0, |z, &v| z + v * 0.0);
+        let zero = non_finite(x.as_slice())
+            + non_finite(s.plant.y.as_slice())
+            + non_finite(s.controller.u.as_slice())
+            + non_finite(s.controller.omega_cmd.as_slice());
+        self.finite &= zero == 0.0;
         self.bounded &= (x[2] - s.reference[2]).abs() < 5.0
             && x[3].abs() < std::f64::consts::FRAC_PI_2
             && x[4].abs() < std::f64::consts::FRAC_PI_2;
@@ -605,4 +646,41 @@ pub fn compute_streamed(
         acc.push(s);
     }
     acc.finish(&trace.termination, envelope, fault_time)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::max_abs_step;
+
+    /// The formulation `max_abs_step` had: NaN from a NaN sample, otherwise `f64::max`.
+    fn with_max(m: f64, v: f64) -> f64 {
+        if v.is_nan() { f64::NAN } else { m.max(v.abs()) }
+    }
+
+    #[test]
+    fn max_abs_step_is_max_with_nan_kept() {
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            2.5,
+            -7.0,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        for &m in values.iter().filter(|m| m.is_nan() || **m >= 0.0) {
+            for &v in &values {
+                let (got, want) = (max_abs_step(m, v), with_max(m, v));
+                assert!(
+                    got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                    "max_abs_step({m}, {v}) = {got}, want {want}"
+                );
+            }
+        }
+    }
 }

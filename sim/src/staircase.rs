@@ -135,12 +135,6 @@ impl SpillStack {
     }
 
     #[inline]
-    pub(crate) fn last_mut(&mut self) -> Option<&mut (f64, f64)> {
-        self.refill();
-        self.top.last_mut()
-    }
-
-    #[inline]
     pub(crate) fn pop(&mut self) -> Option<(f64, f64)> {
         self.refill();
         self.top.pop()

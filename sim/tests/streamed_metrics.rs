@@ -155,3 +155,33 @@ fn the_accumulator_keeps_a_bounded_staircase_in_memory_on_a_paper_run() {
     assert!(in_memory <= 8 * 4096, "{in_memory} entries in memory");
     assert!(acc.error().is_none());
 }
+
+/// One ±∞ or NaN anywhere the stability verdict looks (state, outputs, virtual input, rotor
+/// commands) makes both computations call the run unstable, and leaves every other figure equal.
+#[test]
+fn a_non_finite_value_anywhere_gives_the_same_unstable_verdict() {
+    let config = SimConfig::new(
+        Scenario::ActuatorSensor,
+        ControllerKind::Proposed,
+        Gains::bundled(),
+    );
+    let trace = simulate(&config).unwrap();
+    let (clean, _) = both(&trace, &config);
+    assert!(clean.stable);
+    let k = trace.samples.len() / 2;
+    for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+        for field in 0..4 {
+            let mut altered = trace.clone();
+            let s = &mut altered.samples[k];
+            match field {
+                0 => s.plant.x_true[7] = bad,
+                1 => s.plant.y[11] = bad,
+                2 => s.controller.u[3] = bad,
+                _ => s.controller.omega_cmd[5] = bad,
+            }
+            let (buffered, streamed) = both(&altered, &config);
+            assert!(!buffered.stable, "{bad} in field {field}");
+            assert_eq!(bits(&streamed), bits(&buffered), "{bad} in field {field}");
+        }
+    }
+}
