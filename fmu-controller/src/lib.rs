@@ -22,6 +22,7 @@
 //!   mode.
 //! - No heap allocation in `fmi2DoStep`, `fmi2GetReal` or `fmi2SetReal` (a test counts).
 
+mod parsed_gains;
 pub mod table;
 
 use std::path::PathBuf;
@@ -154,7 +155,8 @@ impl ControllerFmu {
             let source = GainsSource::File(self.gains_file.clone());
             let path = fmi2::uri::path_or_file_uri(&self.gains_file)
                 .ok_or_else(|| ModelError::invalid(format!("{source}: not a local file: URI")))?;
-            let gains = Gains::from_file(&path)
+            let gains = ftc::gains::read_file(&path)
+                .and_then(|text| parsed_gains::parse(&text).map_err(|e| e.in_file(&path)))
                 .map_err(|e| ModelError::invalid(format!("{source}: {e}")))?;
             return Ok((gains, source));
         }
@@ -170,7 +172,7 @@ impl ControllerFmu {
             // A shipped file that reads but does not parse is an error, not a silent fallback.
             Ok(text) => {
                 let source = GainsSource::Resources(path);
-                let gains = Gains::from_toml_str(&text)
+                let gains = parsed_gains::parse(&text)
                     .map_err(|e| ModelError::invalid(format!("{source}: {e}")))?;
                 Ok((gains, source))
             }

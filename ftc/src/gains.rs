@@ -440,6 +440,19 @@ impl ObserverGains {
     }
 }
 
+impl GainsError {
+    /// The error of parsing text read from `path` ([`Gains::from_toml_str`] names no file).
+    pub fn in_file(self, path: &Path) -> Self {
+        match self {
+            GainsError::File { message, .. } => GainsError::File {
+                path: path.display().to_string(),
+                message,
+            },
+            other => other,
+        }
+    }
+}
+
 /// The largest gains file read (bytes): the committed one is 26 kB.
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
@@ -473,36 +486,38 @@ impl Gains {
     /// Reads ([`read_file`]), parses and validates a gains file.
     pub fn from_file(path: &Path) -> Result<Self, GainsError> {
         let text = read_file(path)?;
-        Self::from_toml_str(&text).map_err(|e| match e {
-            GainsError::File { message, .. } => GainsError::File {
-                path: path.display().to_string(),
-                message,
-            },
-            other => other,
-        })
+        Self::from_toml_str(&text).map_err(|e| e.in_file(path))
     }
 
     /// Parses and validates TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self, GainsError> {
-        // Look at the version first, so an old or new file gets a version message rather than a
-        // confusing missing-field one.
-        #[derive(Deserialize)]
-        struct VersionOnly {
-            format_version: Option<u32>,
+        match toml::from_str::<Gains>(text) {
+            // `validate` looks at the version first.
+            Ok(gains) => {
+                gains.validate()?;
+                Ok(gains)
+            }
+            Err(e) => {
+                // An old or new file gets a version message rather than a confusing
+                // missing-field one. Only on failure: a second parse of the whole document
+                // for the version alone was half of an FMU's initialization (callgrind).
+                #[derive(Deserialize)]
+                struct VersionOnly {
+                    format_version: Option<u32>,
+                }
+                if let Ok(VersionOnly {
+                    format_version: Some(found),
+                }) = toml::from_str::<VersionOnly>(text)
+                    && found != FORMAT_VERSION
+                {
+                    return Err(GainsError::Version { found });
+                }
+                Err(GainsError::File {
+                    path: "<string>".into(),
+                    message: e.to_string(),
+                })
+            }
         }
-        if let Ok(VersionOnly {
-            format_version: Some(found),
-        }) = toml::from_str::<VersionOnly>(text)
-            && found != FORMAT_VERSION
-        {
-            return Err(GainsError::Version { found });
-        }
-        let gains: Gains = toml::from_str(text).map_err(|e| GainsError::File {
-            path: "<string>".into(),
-            message: e.to_string(),
-        })?;
-        gains.validate()?;
-        Ok(gains)
     }
 
     /// Checks every field's shape and domain.
