@@ -51,6 +51,9 @@ pub(crate) fn unpack(fmu: &Path) -> Result<TempDir, Error> {
                 "entry `{name}` would be unpacked outside the FMU's directory"
             )))));
         };
+        if for_another_platform(&relative) {
+            continue;
+        }
         let target = dir.path().join(relative);
         if entry.is_dir() {
             std::fs::create_dir_all(&target).map_err(io_error(target.clone()))?;
@@ -73,6 +76,15 @@ pub(crate) fn unpack(fmu: &Path) -> Result<TempDir, Error> {
         }
     }
     Ok(dir)
+}
+
+/// `binaries/<platform>/…` of a platform other than this build's: not unpacked, as nothing
+/// here loads it (the Windows DLLs in a two-platform archive were two thirds of the time
+/// `octoftc run` spent opening its FMUs, callgrind).
+fn for_another_platform(relative: &Path) -> bool {
+    let mut parts = relative.components();
+    parts.next().is_some_and(|c| c.as_os_str() == "binaries")
+        && parts.next().is_some_and(|c| c.as_os_str() != PLATFORM)
 }
 
 /// The platform folder under `binaries/` for this build (FMI 2.0 §2.3 names:
@@ -138,6 +150,16 @@ mod tests {
             "file:///tmp/a%20b/r%C3%A9sum%C3%A9/resources"
         );
         assert_eq!(file_uri(Path::new("/x/y")), "file:///x/y");
+    }
+
+    #[test]
+    fn only_this_platforms_binaries_are_unpacked() {
+        let skipped = |p: &str| super::for_another_platform(Path::new(p));
+        assert!(!skipped(&binary_entry("lag")));
+        assert!(skipped("binaries/plan9/lag.so"));
+        assert!(!skipped("binaries"));
+        assert!(!skipped("resources/binaries/x"));
+        assert!(!skipped(MODEL_DESCRIPTION));
     }
 
     #[test]
