@@ -1,14 +1,16 @@
 //! `cargo xtask fmus [--platform LIST] [--update-model-descriptions]`: builds the two FMU
 //! crates as release cdylibs for every platform (by default this host's and, from x86-64
-//! Linux, the Windows cross build: `binaries/linux64/*.so` beside `binaries/win64/*.dll`) and
-//! packages them as `target/fmu/octorotor_plant.fmu` and `target/fmu/octorotor_ftc.fmu` with
-//! `fmi2::package`, then writes the SSP of the closed loop, `target/fmu/octoftc.ssp`
-//! (`ssp.rs`). `--platform linux64` is the quick Linux-only build of the edit–test loop.
+//! Linux, the Windows and aarch64 Linux cross builds: `binaries/linux64/*.so` beside
+//! `binaries/win64/*.dll`) and packages them as `target/fmu/octorotor_plant.fmu` and
+//! `target/fmu/octorotor_ftc.fmu` with `fmi2::package`, then writes the SSP of the closed loop,
+//! `target/fmu/octoftc.ssp` (`ssp.rs`). `--platform linux64` is the quick Linux-only build of
+//! the edit–test loop.
 //!
 //! FMI 3.0: the same cdylibs also export the FMI 3.0 ABI (`fmi3::export_fmi3!`) and are
 //! packaged again as `target/fmu/fmi3/<id>.fmu` (`binaries/<tuple>/<id>.<so|dll>`, FMI 3.0's
-//! platform tuples: `x86_64-linux`, `x86_64-windows`), checked against
-//! `modelDescription/fmi3/<id>.xml`.
+//! platform tuples: `x86_64-linux`, `x86_64-windows`, `aarch64-linux`), checked against
+//! `modelDescription/fmi3/<id>.xml`. FMI 2.0 names no aarch64 Linux folder, so that binary is
+//! in the FMI 3.0 archives only.
 //!
 //! The modelDescription.xml of each archive is read out of the host's built binary itself
 //! (`fmi2rs_get_text`, docs/fmi.md); every platform's binary is built from the same sources.
@@ -62,6 +64,14 @@ pub fn committed_fmi3_model_description(root: &Path, model_identifier: &str) -> 
     root.join("modelDescription")
         .join("fmi3")
         .join(format!("{model_identifier}.xml"))
+}
+
+/// The FMI 3.0 archive `cargo xtask fmus` writes for a model: `target/fmu/fmi3/<id>.fmu`.
+pub fn fmi3_archive(root: &Path, model_identifier: &str) -> PathBuf {
+    target_dir(root)
+        .join("fmu")
+        .join("fmi3")
+        .join(format!("{model_identifier}.fmu"))
 }
 
 /// Compare `xml` with the committed copy, or rewrite the copy (atomically) when updating.
@@ -198,17 +208,22 @@ pub fn run(
             .collect();
         let prose = std::fs::read_to_string(root.join(fmu.prose))
             .with_context(|| format!("reading {}", fmu.prose))?;
-        let mut shipped = Vec::new();
+        // Every platform's stripped binary; the FMI 2.0 archive takes those FMI 2.0 has a
+        // folder for, the FMI 3.0 archive all of them.
+        let mut stripped = Vec::new();
         for platform in platforms {
             let (binary, strip) = built_binary(root, platform, fmu)?;
-            let dir = target.join("fmu-binaries").join(platform.fmi2_folder);
-            let copy = stripped_copy(&binary, &dir, &strip)?;
-            shipped.push(PlatformBinary::new(platform.fmi2_folder, copy));
+            let dir = target.join("fmu-binaries").join(platform.fmi3_folder);
+            stripped.push((platform, stripped_copy(&binary, &dir, &strip)?));
         }
+        let shipped: Vec<PlatformBinary> = stripped
+            .iter()
+            .filter_map(|(p, copy)| Some(PlatformBinary::new(p.fmi2_folder?, copy.clone())))
+            .collect();
         let out = out_dir.join(format!("{}.fmu", fmu.model_identifier));
         fmi2::package::package_binaries(&host_binary, &shipped, &resources, &prose, &out)
             .with_context(|| format!("packaging {}", out.display()))?;
-        let folders: Vec<&str> = platforms.iter().map(|p| p.fmi2_folder).collect();
+        let folders: Vec<&str> = platforms.iter().filter_map(|p| p.fmi2_folder).collect();
         println!(
             "wrote {} ({}; GUID {})",
             out.display(),
@@ -218,15 +233,12 @@ pub fn run(
         written.push(out);
         // FMI 3.0: the same stripped binaries under FMI 3.0's platform tuples, the host's
         // first (the packager reads the XML out of it).
-        let mut shipped3: Vec<(String, PathBuf)> = shipped
+        let mut shipped3: Vec<(String, PathBuf)> = stripped
             .iter()
-            .zip(platforms)
-            .map(|(b, p)| (p.fmi3_folder.to_string(), b.path.clone()))
+            .map(|(p, copy)| (p.fmi3_folder.to_string(), copy.clone()))
             .collect();
         shipped3.sort_by_key(|(tuple, _)| *tuple != host.fmi3_folder);
-        let out3 = out_dir
-            .join("fmi3")
-            .join(format!("{}.fmu", fmu.model_identifier));
+        let out3 = fmi3_archive(root, fmu.model_identifier);
         let t3 = fmi3::package::package_binaries(&shipped3, &resources, &prose, &out3)
             .with_context(|| format!("packaging {}", out3.display()))?;
         println!(

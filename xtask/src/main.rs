@@ -8,10 +8,13 @@
 //!   plant's) with `synth design`, run as a subprocess: xtask must not depend on `lmi`/`synth`,
 //!   whose BLAS it installs;
 //! - `fmus`: builds and packages the plant and controller FMUs into `target/fmu/` (linux64 and
-//!   win64 binaries; `--platform linux64` for the quick Linux-only build), with the SSP file of
+//!   win64 binaries, and aarch64-linux in the FMI 3.0 archives; `--platform linux64` for the
+//!   quick Linux-only build), with the SSP file of
 //!   their closed loop (`octoftc.ssp`);
 //! - `wine-test`: the Windows binaries (FMU DLLs, `octoftc.exe`, the reliability campaign)
 //!   tested under Wine against the Linux ones (run by `test`);
+//! - `qemu-test`: the aarch64 Linux binaries (FMU `.so` files, tests, `octoftc`) tested under
+//!   qemu-user against the x86_64 ones (run by `test`);
 //! - `native`: writes one native closed-loop run as CSV under the FMU variable names;
 //! - `cluster-test`: runs the Slurm job array of docs/cluster.md on a one-node Slurm of its own.
 
@@ -29,6 +32,8 @@ mod owned;
 mod paper;
 mod platform;
 mod process;
+#[cfg(unix)]
+mod qemu;
 mod setup;
 mod ssp;
 mod suite;
@@ -58,7 +63,7 @@ const GAINS_TOLERANCES: [&str; 6] = [
 ];
 
 const USAGE: &str = "usage: cargo xtask <paper [--out DIR] [--plant PLANT.toml --gains GAINS.toml] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
-| fmus [--platform linux64,win64|all] [--update-model-descriptions] [--plant PLANT.toml] | wine-test | native --scenario S --controller C --out FILE.csv [--duration D] | cluster-test>";
+| fmus [--platform linux64,win64,aarch64-linux|all] [--update-model-descriptions] [--plant PLANT.toml] | wine-test | qemu-test | native --scenario S --controller C --out FILE.csv [--duration D] | cluster-test>";
 
 fn main() {
     if let Err(e) = run() {
@@ -97,6 +102,10 @@ fn run() -> Result<()> {
         Some("wine-test") => wine::run(&root),
         #[cfg(not(unix))]
         Some("wine-test") => bail!("wine-test runs Wine, which needs a Linux host"),
+        #[cfg(unix)]
+        Some("qemu-test") => qemu::run(&root),
+        #[cfg(not(unix))]
+        Some("qemu-test") => bail!("qemu-test runs qemu-user, which needs a Linux host"),
         Some("gains") => {
             let (mut plant, mut out) = (None, root.join(ftc::gains::DEFAULT_GAINS_PATH));
             let mut it = args[1..].iter();
@@ -139,7 +148,7 @@ fn run() -> Result<()> {
                     "--platform" => {
                         let list = it.next().ok_or_else(|| {
                             anyhow::anyhow!(
-                                "--platform needs a list (linux64, win64, all)\n{USAGE}"
+                                "--platform needs a list (linux64, win64, aarch64-linux, all)\n{USAGE}"
                             )
                         })?;
                         platforms = Platform::parse_list(list)?;

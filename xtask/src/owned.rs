@@ -53,6 +53,25 @@ impl OwnedProcess {
         }
     }
 
+    /// Waits for the process to end; on Ctrl-C or SIGTERM ([`crate::interrupt`]) stops it
+    /// instead and fails. For a foreground command that must not outlive an interrupted stage.
+    pub fn wait(&mut self) -> Result<ExitStatus> {
+        loop {
+            let Some(child) = &mut self.child else {
+                bail!("{} was stopped", self.name);
+            };
+            if let Some(status) = child.try_wait()? {
+                self.child = None;
+                return Ok(status);
+            }
+            if crate::interrupt::requested() {
+                self.stop()?;
+                crate::interrupt::check()?;
+            }
+            std::thread::sleep(POLL);
+        }
+    }
+
     /// SIGTERM, then SIGKILL after [`STOP_LIMIT`]; waits for the exit either way. Idempotent.
     pub fn stop(&mut self) -> Result<()> {
         let Some(mut child) = self.child.take() else {

@@ -3,16 +3,18 @@
 //!
 //! The host is known when xtask is compiled (`cfg!`), so `cargo xtask fmus` on a Mac builds
 //! `darwin64` and on Windows `win64`, with the toolchain that runs it. From x86-64 Linux, the
-//! Windows binaries are cross-built ([`crate::cross`]); other cross targets are not available
-//! here (darwin needs Apple's SDK).
+//! Windows and aarch64 Linux binaries are cross-built ([`crate::cross`]); other cross targets
+//! are not available here (darwin needs Apple's SDK).
 
 use anyhow::{Result, bail};
 
-/// One platform of FMI 2.0 §2.3's `binaries/` folders.
+/// One platform of the `binaries/` folders (FMI 2.0 §2.3, FMI 3.0 §2.5.1.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Platform {
-    /// The FMI 2.0 folder name (`linux64`, `win64`, `darwin64`).
-    pub fmi2_folder: &'static str,
+    /// The FMI 2.0 folder name (`linux64`, `win64`, `darwin64`); `None` where FMI 2.0 names
+    /// none (aarch64 Linux: its list is win32/64, linux32/64 and darwin32/64), so the FMI 2.0
+    /// archives do not carry that platform's binary.
+    pub fmi2_folder: Option<&'static str>,
     /// The FMI 3.0 platform tuple (`x86_64-linux`, `x86_64-windows`, `aarch64-darwin`).
     pub fmi3_folder: &'static str,
     /// What the shared library of crate library `name` is called on this platform.
@@ -32,7 +34,7 @@ enum LibraryStyle {
 }
 
 pub const LINUX64: Platform = Platform {
-    fmi2_folder: "linux64",
+    fmi2_folder: Some("linux64"),
     fmi3_folder: "x86_64-linux",
     library_style: LibraryStyle::Elf,
     cross_target: None,
@@ -43,14 +45,24 @@ pub const LINUX64: Platform = Platform {
 /// `bcryptprimitives.dll` and `api-ms-win-core-synch-l1-2-0.dll`, which Wine 8 lacks, so it
 /// could not be tested here (docs/fmi.md, "Platforms").
 pub const WIN64: Platform = Platform {
-    fmi2_folder: "win64",
+    fmi2_folder: Some("win64"),
     fmi3_folder: "x86_64-windows",
     library_style: LibraryStyle::Pe,
     cross_target: Some("x86_64-win7-windows-gnu"),
 };
 
+/// Linux on 64-bit ARM (ARM boards for hardware-in-the-loop, ARM servers, the `linux/arm64`
+/// containers of Apple-silicon machines): FMI 3.0 only, tested under qemu-user
+/// (`cargo xtask qemu-test`).
+pub const AARCH64_LINUX: Platform = Platform {
+    fmi2_folder: None,
+    fmi3_folder: "aarch64-linux",
+    library_style: LibraryStyle::Elf,
+    cross_target: Some("aarch64-unknown-linux-gnu"),
+};
+
 pub const DARWIN64: Platform = Platform {
-    fmi2_folder: "darwin64",
+    fmi2_folder: Some("darwin64"),
     fmi3_folder: if cfg!(target_arch = "aarch64") {
         "aarch64-darwin"
     } else {
@@ -61,7 +73,7 @@ pub const DARWIN64: Platform = Platform {
 };
 
 /// Every platform `--platform` can name.
-pub const ALL: [Platform; 3] = [LINUX64, WIN64, DARWIN64];
+pub const ALL: [Platform; 4] = [LINUX64, WIN64, AARCH64_LINUX, DARWIN64];
 
 impl Platform {
     /// The platform xtask itself was compiled for: where the native build's binaries go.
@@ -80,26 +92,36 @@ impl Platform {
     }
 
     /// The platforms this host builds by default: its own, and the cross builds it can make
-    /// (from x86-64 Linux: Windows).
+    /// (from x86-64 Linux: Windows and aarch64 Linux).
     pub fn defaults() -> Result<Vec<Platform>> {
         let host = Platform::host()
             .ok_or_else(|| anyhow::anyhow!("this host has no FMI 2.0 platform folder"))?;
         Ok(if host == LINUX64 {
-            vec![LINUX64, WIN64]
+            vec![LINUX64, WIN64, AARCH64_LINUX]
         } else {
             vec![host]
         })
     }
 
-    /// `--platform` values: a comma-separated list of folder names, or `all`.
+    /// The name messages and `--platform` use: the FMI 2.0 folder where there is one (`linux64`),
+    /// else the FMI 3.0 tuple (`aarch64-linux`).
+    pub fn name(&self) -> &'static str {
+        self.fmi2_folder.unwrap_or(self.fmi3_folder)
+    }
+
+    /// `--platform` values: a comma-separated list of platform names (FMI 2.0 folders or FMI
+    /// 3.0 tuples: `linux64` and `x86_64-linux` are one platform), or `all`.
     pub fn parse_list(text: &str) -> Result<Vec<Platform>> {
         if text == "all" {
             return Platform::defaults();
         }
         let mut list = Vec::new();
         for name in text.split(',').map(str::trim) {
-            let Some(p) = ALL.iter().find(|p| p.fmi2_folder == name) else {
-                let names: Vec<&str> = ALL.iter().map(|p| p.fmi2_folder).collect();
+            let Some(p) = ALL
+                .iter()
+                .find(|p| p.fmi2_folder == Some(name) || p.fmi3_folder == name)
+            else {
+                let names: Vec<&str> = ALL.iter().map(Platform::name).collect();
                 bail!("unknown platform `{name}`; the platforms are {names:?} and `all`");
             };
             if !Platform::defaults()?.contains(p) {
@@ -107,7 +129,7 @@ impl Platform {
                     "platform `{name}` cannot be built on this host (it builds {:?})",
                     Platform::defaults()?
                         .iter()
-                        .map(|p| p.fmi2_folder)
+                        .map(Platform::name)
                         .collect::<Vec<_>>()
                 );
             }
@@ -157,7 +179,12 @@ mod tests {
             DARWIN64.library_file("octorotor_ftc"),
             "liboctorotor_ftc.dylib"
         );
+        assert_eq!(
+            AARCH64_LINUX.library_file("octorotor_ftc"),
+            "liboctorotor_ftc.so"
+        );
         assert_eq!(WIN64.executable_file("octoftc"), "octoftc.exe");
+        assert_eq!(AARCH64_LINUX.executable_file("octoftc"), "octoftc");
         assert_eq!(LINUX64.executable_file("octoftc"), "octoftc");
     }
 
@@ -171,8 +198,17 @@ mod tests {
                 Platform::parse_list("linux64,win64").unwrap(),
                 vec![LINUX64, WIN64]
             );
-            assert_eq!(Platform::parse_list("all").unwrap(), vec![LINUX64, WIN64]);
+            assert_eq!(
+                Platform::parse_list("all").unwrap(),
+                vec![LINUX64, WIN64, AARCH64_LINUX]
+            );
+            // FMI 3.0 tuples name platforms too: aarch64 Linux has no FMI 2.0 folder.
+            assert_eq!(
+                Platform::parse_list("x86_64-linux,aarch64-linux,linux64").unwrap(),
+                vec![LINUX64, AARCH64_LINUX]
+            );
             assert!(Platform::parse_list("win64").is_err());
+            assert!(Platform::parse_list("aarch64-linux").is_err());
             assert!(Platform::parse_list("darwin64").is_err());
         }
     }

@@ -57,7 +57,16 @@ pub fn run(root: &Path) -> Result<()> {
     // Everything the stages need, in one apt-get run: the cross toolchain of the win64 FMU
     // binaries (`cargo xtask fmus` builds both platforms) and Wine for the stage that tests them.
     let windows = crate::cross::debian_packages(&crate::platform::WIN64);
-    let packages: Vec<&str> = [DEBIAN_PACKAGES, windows, crate::cross::WINE_PACKAGES].concat();
+    // The aarch64 Linux cross toolchain and qemu-user (the qemu stage).
+    let aarch64 = crate::cross::debian_packages(&crate::platform::AARCH64_LINUX);
+    let packages: Vec<&str> = [
+        DEBIAN_PACKAGES,
+        &windows,
+        crate::cross::WINE_PACKAGES,
+        &aarch64,
+        crate::cross::QEMU_PACKAGES,
+    ]
+    .concat();
     setup::ensure_debian_packages(&packages)?;
     let python_tests = root.join("tests/requirements.txt").exists()
         && std::fs::read_dir(root.join("tests"))?
@@ -105,9 +114,10 @@ pub fn run(root: &Path) -> Result<()> {
         is_summary,
     )?;
     let fmu_dir = crate::fmus::target_dir(root).join("fmu");
+    // The FMI 2.0 archives' folders (aarch64 Linux has none: FMI 3.0 archives only).
     let expected_platforms = crate::platform::Platform::defaults()?
         .iter()
-        .map(|p| p.fmi2_folder)
+        .filter_map(|p| p.fmi2_folder)
         .collect::<Vec<_>>()
         .join(",");
     let with_fmus = |command: &mut Command| {
@@ -151,6 +161,13 @@ pub fn run(root: &Path) -> Result<()> {
         "wine (win64)",
         Command::new(&cargo).args(["xtask", "wine-test"]),
         is_wine_figure,
+    )?;
+    // The aarch64-linux binaries under qemu-user against the x86_64-linux ones (docs/fmi.md,
+    // "Platforms").
+    stage(
+        "qemu (aarch64)",
+        Command::new(&cargo).args(["xtask", "qemu-test"]),
+        is_qemu_figure,
     )?;
     if let Some(python) = python {
         let mut pytest = Command::new(python);
@@ -198,6 +215,11 @@ pub fn run(root: &Path) -> Result<()> {
 /// The Wine stage's figures: the import tables, the fuzz run, the agreement with Linux.
 fn is_wine_figure(line: &str) -> bool {
     line.starts_with("wine ") || line.starts_with("imports of") || is_summary(line)
+}
+
+/// The qemu stage's figures: the binaries' checks, the tests, the agreement with x86_64.
+fn is_qemu_figure(line: &str) -> bool {
+    line.starts_with("qemu ") || is_summary(line)
 }
 
 /// Sums cargo's per-binary "test result:" lines into one.

@@ -212,7 +212,7 @@ fn check_imports(binary: &Path) -> Result<Vec<String>> {
 /// `binaries/win64/<id>.dll` of a packaged FMU, unpacked into `dir`.
 fn unpack_dll(fmu: &Path, model_identifier: &str, dir: &Path) -> Result<PathBuf> {
     let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu)?)?;
-    let entry = format!("binaries/{}/{model_identifier}.dll", WIN64.fmi2_folder);
+    let entry = format!("binaries/{}/{model_identifier}.dll", WIN64.name());
     let mut file = archive
         .by_name(&entry)
         .with_context(|| format!("{} has no {entry}", fmu.display()))?;

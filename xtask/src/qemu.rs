@@ -1,0 +1,343 @@
+//! `cargo xtask qemu-test`: the aarch64 Linux binaries tested on this x86-64 machine under
+//! qemu-user (issue 11; docs/fmi.md, "Platforms"). `cargo xtask test` runs it as one stage.
+//!
+//! 1. The packaged FMUs (every default platform: the FMI 3.0 archives carry
+//!    `binaries/aarch64-linux/<id>.so`) and the aarch64 build of `octoftc`, cross-built by
+//!    [`crate::cross`] like the Windows binaries.
+//! 2. Each shipped aarch64 `.so` is an AArch64 ELF shared object (its header's `e_machine`) that
+//!    needs only glibc's libraries ([`SYSTEM_LIBRARIES`], read with the cross `readelf -d`).
+//! 3. Under `qemu-aarch64 -L /usr/aarch64-linux-gnu` (cargo's target runner): the `fmi2` and
+//!    `fmi3` crates' unit tests, and the `paths` and hostile-input tests of `reliability`
+//!    through the shipped aarch64 `.so` files (`OCTOFTC_PLANT_SO` / `OCTOFTC_FTC_SO`).
+//! 4. The aarch64 `octoftc run` of `actuator_sensor` with every controller through the FMI 3.0
+//!    archives (so their `aarch64-linux` binaries), each against the same command of the
+//!    x86_64 runner (their `x86_64-linux` binaries): every metric within [`TOLERANCE`], the
+//!    largest difference printed.
+//!
+//! qemu-user is no daemon: every process it runs is a foreground child of this stage, started
+//! in a process group of its own and stopped by its pid on an error or Ctrl-C
+//! ([`OwnedProcess::wait`]); what a test binary leaves behind is reaped as subreaper.
+
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+use crate::compare::{self, Agreement};
+use crate::owned::{self, OwnedProcess};
+use crate::platform::AARCH64_LINUX;
+use crate::{cross, fmus, interrupt, paper, setup};
+
+/// Debian's qemu-user for AArch64 and the aarch64 glibc it loads programs against
+/// (`libc6-arm64-cross`, a dependency of `libc6-dev-arm64-cross`).
+const QEMU: &str = "/usr/bin/qemu-aarch64";
+const SYSROOT: &str = "/usr/aarch64-linux-gnu";
+
+/// The ELF `e_machine` of AArch64 (the ELF for the Arm 64-bit Architecture, §5.2).
+const EM_AARCH64: u16 = 183;
+
+/// What a shipped aarch64 `.so` may need: glibc and the gcc runtime every aarch64 Linux
+/// distribution installs. Anything else would make `dlopen` fail on some user's board.
+pub const SYSTEM_LIBRARIES: &[&str] = &[
+    "libc.so.6",
+    "libm.so.6",
+    "libgcc_s.so.1",
+    "ld-linux-aarch64.so.1",
+];
+
+/// Relative tolerance between a metric of the aarch64 run and of the x86_64 run (plus
+/// [`compare::ABSOLUTE`] for numbers that are round-off themselves). Both are the same Rust
+/// code (Rust contracts no `a * b + c` into a fused multiply-add unless asked), linked against
+/// glibc's libm of each architecture, whose transcendental functions may round a last bit
+/// differently (x86-64 picks FMA variants at run time); a stable closed loop does not amplify
+/// that (measured: docs/fmi.md, "Platforms"). 1e-9 is the Wine stage's bound: far above
+/// round-off, six orders below the 3–4 significant digits any metric is reported with.
+pub const TOLERANCE: f64 = 1e-9;
+
+const CONTROLLERS: [&str; 6] = [
+    "proposed",
+    "proposed-nosmc",
+    "proposed-augmented",
+    "ftc1",
+    "ftc2",
+    "nominal",
+];
+
+/// `cargo`'s runner for the aarch64 test binaries: qemu with the aarch64 glibc as its root for
+/// the dynamic loader.
+fn runner() -> String {
+    format!("{QEMU} -L {SYSROOT}")
+}
+
+/// `binaries/aarch64-linux/<id>.so` of a packaged FMI 3.0 FMU, unpacked into `dir`.
+fn unpack_so(fmu: &Path, model_identifier: &str, dir: &Path) -> Result<PathBuf> {
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu)?)
+        .with_context(|| format!("opening {}", fmu.display()))?;
+    let tuple = AARCH64_LINUX.fmi3_folder;
+    let file = format!(
+        "{model_identifier}.{}",
+        fmi3::package::library_extension(tuple)?
+    );
+    let entry = format!("binaries/{tuple}/{file}");
+    let mut packed = archive
+        .by_name(&entry)
+        .with_context(|| format!("{} has no {entry}", fmu.display()))?;
+    let out = dir.join(&file);
+    std::io::copy(&mut packed, &mut std::fs::File::create(&out)?)?;
+    Ok(out)
+}
+
+/// The ELF `e_machine` of `binary` (little-endian, as every aarch64 Linux binary is).
+fn elf_machine(binary: &Path) -> Result<u16> {
+    let bytes = std::fs::read(binary)?;
+    if bytes.len() < 20 || &bytes[..4] != b"\x7fELF" || bytes[5] != 1 {
+        bail!("{} is not a little-endian ELF file", binary.display());
+    }
+    Ok(u16::from_le_bytes([bytes[18], bytes[19]]))
+}
+
+/// The `NEEDED` libraries of ELF `binary` (`readelf -d` of the cross binutils).
+fn needed_libraries(binary: &Path) -> Result<Vec<String>> {
+    let readelf = format!("{}-readelf", cross::binutils_prefix(&AARCH64_LINUX)?);
+    let out = Command::new(&readelf)
+        .arg("-d")
+        .arg(binary)
+        .output()
+        .with_context(|| format!("cannot run {readelf}"))?;
+    if !out.status.success() {
+        bail!("{readelf} -d {} failed", binary.display());
+    }
+    // " 0x0000000000000001 (NEEDED)  Shared library: [libc.so.6]"
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter(|l| l.contains("(NEEDED)"))
+        .filter_map(|l| Some(l.split_once('[')?.1.split_once(']')?.0.to_string()))
+        .collect())
+}
+
+/// Fails unless `binary` is an AArch64 ELF file needing only [`SYSTEM_LIBRARIES`]; returns
+/// what it needs.
+fn check_binary(binary: &Path) -> Result<Vec<String>> {
+    let machine = elf_machine(binary)?;
+    if machine != EM_AARCH64 {
+        bail!(
+            "{} is an ELF file for machine {machine}, not AArch64 ({EM_AARCH64})",
+            binary.display()
+        );
+    }
+    let needed = needed_libraries(binary)?;
+    if needed.is_empty() {
+        bail!("no NEEDED entries parsed from {}", binary.display());
+    }
+    let foreign: Vec<&String> = needed
+        .iter()
+        .filter(|l| !SYSTEM_LIBRARIES.contains(&l.as_str()))
+        .collect();
+    if !foreign.is_empty() {
+        bail!(
+            "{} needs {foreign:?}, which not every aarch64 Linux has (allowed: {SYSTEM_LIBRARIES:?})",
+            binary.display()
+        );
+    }
+    Ok(needed)
+}
+
+/// Runs `command` to its end as an owned process; its stderr (and stdout, unless `echo`) goes
+/// to `log`, shown when it fails.
+fn run_owned(name: &'static str, command: &mut Command, log: &Path, echo: bool) -> Result<()> {
+    let file = std::fs::File::create(log)?;
+    if !echo {
+        command.stdout(file.try_clone()?);
+    }
+    command.stderr(file).stdin(Stdio::null());
+    let status = OwnedProcess::spawn(name, command)?.wait()?;
+    if !status.success() {
+        bail!(
+            "{name} failed ({status}): {command:?}\n{}",
+            std::fs::read_to_string(log).unwrap_or_default()
+        );
+    }
+    Ok(())
+}
+
+/// Stops what a test binary left behind (none should), whatever way the stage ends.
+struct Adopted;
+
+impl Drop for Adopted {
+    fn drop(&mut self) {
+        if let Err(e) = owned::reap_adopted() {
+            eprintln!("xtask: {e:#}");
+        }
+    }
+}
+
+pub fn run(root: &Path) -> Result<()> {
+    let started = Instant::now();
+    interrupt::install()?;
+    owned::become_subreaper()?;
+    let _adopted = Adopted;
+    setup::ensure_debian_packages(
+        &[
+            cross::debian_packages(&AARCH64_LINUX).as_slice(),
+            cross::QEMU_PACKAGES,
+        ]
+        .concat(),
+    )?;
+    // The FMUs of every default platform (aarch64-linux among them) and the x86_64 runner.
+    let (_, linux_octoftc) = paper::build(root)?;
+    interrupt::check()?;
+    println!(
+        "qemu build: FMUs packaged and the x86_64 runner built ({:.0} s so far)",
+        started.elapsed().as_secs_f64()
+    );
+
+    let scratch = tempfile::tempdir()?;
+    let fmi3_fmus: Vec<PathBuf> = fmus::FMUS
+        .iter()
+        .map(|f| fmus::fmi3_archive(root, f.model_identifier))
+        .collect();
+    let sos = [
+        unpack_so(
+            &fmi3_fmus[0],
+            fmus::FMUS[0].model_identifier,
+            scratch.path(),
+        )?,
+        unpack_so(
+            &fmi3_fmus[1],
+            fmus::FMUS[1].model_identifier,
+            scratch.path(),
+        )?,
+    ];
+    for so in &sos {
+        let needed = check_binary(so)?;
+        println!(
+            "qemu binary {}: AArch64 ELF, needs {}",
+            so.file_name().unwrap_or_default().to_string_lossy(),
+            needed.join(", ")
+        );
+    }
+
+    // The aarch64 builds of the unit and ABI tests, run by cargo through qemu.
+    let tests_started = Instant::now();
+    for (package, tests) in [
+        ("fmi2", &["--lib"][..]),
+        ("fmi3", &["--lib"][..]),
+        ("reliability", &["--test", "paths", "--test", "hostile"][..]),
+    ] {
+        let mut command = cross::cargo(root, &AARCH64_LINUX, "test")?;
+        command
+            .args(["-p", package])
+            .args(tests)
+            .env(cross::target_setting(&AARCH64_LINUX, "RUNNER")?, runner())
+            .env("OCTOFTC_PLANT_SO", &sos[0])
+            .env("OCTOFTC_FTC_SO", &sos[1]);
+        let log = scratch.path().join(format!("test-{package}.log"));
+        run_owned("cargo test (aarch64, under qemu)", &mut command, &log, true)
+            .with_context(|| format!("the aarch64 build of {package}'s tests {tests:?}"))?;
+    }
+    println!(
+        "qemu tests: fmi2 and fmi3 unit tests, reliability paths + hostile through the aarch64 .so files passed under qemu-aarch64 ({:.0} s)",
+        tests_started.elapsed().as_secs_f64()
+    );
+
+    let runs_started = Instant::now();
+    let agreement = compare_runs(root, &linux_octoftc, &fmi3_fmus, scratch.path())?;
+    println!(
+        "qemu figures: aarch64 octoftc through the aarch64-linux binaries against x86_64 octoftc through x86_64-linux: {} numbers, {} (tolerance {TOLERANCE:e}); runs {:.0} s; stage {:.0} s",
+        agreement.numbers,
+        agreement.describe(),
+        runs_started.elapsed().as_secs_f64(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// `octoftc run` of `actuator_sensor` with every controller, by the aarch64 runner under qemu
+/// and by the x86_64 runner, through the FMI 3.0 archives; metrics.json compared.
+fn compare_runs(
+    root: &Path,
+    linux_octoftc: &Path,
+    fmi3_fmus: &[PathBuf],
+    scratch: &Path,
+) -> Result<Agreement> {
+    cross::build(root, &AARCH64_LINUX, &["octoftc"])?;
+    interrupt::check()?;
+    let aarch64_octoftc =
+        cross::artefact_dir(root, &AARCH64_LINUX)?.join(AARCH64_LINUX.executable_file("octoftc"));
+    check_binary(&aarch64_octoftc)?;
+    let read = |p: PathBuf| {
+        std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
+    };
+    let mut overall = Agreement::new();
+    for controller in CONTROLLERS {
+        let outs = [("x86_64", None), ("aarch64", Some(&aarch64_octoftc))].map(
+            |(arch, aarch64)| -> Result<PathBuf> {
+                let out = scratch.join(format!("{arch}-{controller}"));
+                let mut command = match aarch64 {
+                    Some(binary) => {
+                        let mut c = Command::new(QEMU);
+                        c.args(["-L", SYSROOT]).arg(binary);
+                        c
+                    }
+                    None => Command::new(linux_octoftc),
+                };
+                command
+                    .args(["run", "--scenario", "actuator_sensor", "--controller"])
+                    .arg(controller)
+                    .args(["--trace-every", "0", "--plant-fmu"])
+                    .arg(&fmi3_fmus[0])
+                    .arg("--controller-fmu")
+                    .arg(&fmi3_fmus[1])
+                    .arg("--out")
+                    .arg(&out)
+                    .current_dir(root);
+                let log = scratch.join(format!("{arch}-{controller}.log"));
+                run_owned("octoftc run", &mut command, &log, false)?;
+                Ok(out)
+            },
+        );
+        let [x86_64, aarch64] = outs;
+        let agreement = compare::json(
+            &read(x86_64?.join("metrics.json"))?,
+            &read(aarch64?.join("metrics.json"))?,
+            TOLERANCE,
+            &[],
+        )
+        .with_context(|| {
+            format!("metrics.json of actuator_sensor / {controller}: aarch64 against x86_64")
+        })?;
+        println!(
+            "qemu run actuator_sensor/{controller}: {} metrics, {}",
+            agreement.numbers,
+            agreement.describe()
+        );
+        overall.merge(&agreement);
+    }
+    Ok(overall)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_an_aarch64_elf_file_passes_the_machine_check() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut header = vec![0u8; 64];
+        header[..4].copy_from_slice(b"\x7fELF");
+        header[4] = 2; // 64-bit
+        header[5] = 1; // little-endian
+        header[18..20].copy_from_slice(&EM_AARCH64.to_le_bytes());
+        let aarch64 = dir.path().join("a.so");
+        std::fs::write(&aarch64, &header).unwrap();
+        assert_eq!(elf_machine(&aarch64).unwrap(), EM_AARCH64);
+        header[18..20].copy_from_slice(&62u16.to_le_bytes()); // EM_X86_64
+        let x86_64 = dir.path().join("x.so");
+        std::fs::write(&x86_64, &header).unwrap();
+        let e = check_binary(&x86_64).unwrap_err().to_string();
+        assert!(e.contains("machine 62") && e.contains("AArch64"), "{e}");
+        let text = dir.path().join("t.so");
+        std::fs::write(&text, b"not an ELF file at all, just text").unwrap();
+        assert!(elf_machine(&text).is_err());
+    }
+}
