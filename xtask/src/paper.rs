@@ -3,7 +3,7 @@
 //!
 //! Installs what a fresh machine lacks (a C compiler for the importer's logger shim, the font
 //! the figures are drawn with), builds and packages the FMUs for every platform (`cargo xtask
-//! fmus`: linux64 and win64 from x86-64 Linux), builds the
+//! fmus`: linux64, win64 and aarch64-linux from x86-64 Linux), builds the
 //! runner in release mode, and runs `octoftc paper --out DIR` (default `out/paper`): the three
 //! paper scenarios × every controller through the packaged `.fmu` files, with `metrics.csv`,
 //! `report.md`, `claims.json` and the figures.
