@@ -35,6 +35,8 @@ mod process;
 #[cfg(unix)]
 mod qemu;
 mod setup;
+#[cfg(unix)]
+mod shipped;
 mod ssp;
 mod suite;
 #[cfg(unix)]

@@ -24,7 +24,7 @@ use std::time::Instant;
 use crate::compare::{self, Agreement};
 use crate::owned::{self, OwnedProcess};
 use crate::platform::WIN64;
-use crate::{cross, fmus, interrupt, paper, setup};
+use crate::{cross, fmus, interrupt, paper, setup, shipped};
 
 /// The `wine64` launcher of Debian's `wine64` package (not on PATH) and its server.
 const WINE: &str = "/usr/lib/wine/wine64";
@@ -170,16 +170,7 @@ impl Wine {
 
 /// The DLL names a PE file imports (`objdump -p`'s "DLL Name:" lines), lower-cased.
 pub fn imported_dlls(binary: &Path) -> Result<Vec<String>> {
-    let objdump = format!("{}-objdump", cross::binutils_prefix(&WIN64)?);
-    let out = Command::new(&objdump)
-        .arg("-p")
-        .arg(binary)
-        .output()
-        .with_context(|| format!("cannot run {objdump}"))?;
-    if !out.status.success() {
-        bail!("{objdump} -p {} failed", binary.display());
-    }
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = shipped::binutils(&WIN64, "objdump", "-p", binary)?;
     let mut dlls: Vec<String> = text
         .lines()
         .filter_map(|l| l.trim().strip_prefix("DLL Name:"))
@@ -189,36 +180,21 @@ pub fn imported_dlls(binary: &Path) -> Result<Vec<String>> {
     dlls.sort();
     dlls.dedup();
     if dlls.is_empty() {
-        bail!("no imports parsed from {objdump} -p {}", binary.display());
+        bail!("no imports parsed from objdump -p {}", binary.display());
     }
     Ok(dlls)
 }
 
 fn check_imports(binary: &Path) -> Result<Vec<String>> {
     let dlls = imported_dlls(binary)?;
-    let foreign: Vec<&String> = dlls
-        .iter()
-        .filter(|d| !SYSTEM_DLLS.contains(&d.as_str()))
-        .collect();
-    if !foreign.is_empty() {
-        bail!(
-            "{} imports {foreign:?}, which not every Windows has (allowed: {SYSTEM_DLLS:?})",
-            binary.display()
-        );
-    }
+    shipped::check_allowed(binary, &dlls, SYSTEM_DLLS, "every Windows")?;
     Ok(dlls)
 }
 
 /// `binaries/win64/<id>.dll` of a packaged FMU, unpacked into `dir`.
 fn unpack_dll(fmu: &Path, model_identifier: &str, dir: &Path) -> Result<PathBuf> {
-    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu)?)?;
-    let entry = format!("binaries/{}/{model_identifier}.dll", WIN64.name());
-    let mut file = archive
-        .by_name(&entry)
-        .with_context(|| format!("{} has no {entry}", fmu.display()))?;
-    let out = dir.join(format!("{model_identifier}.dll"));
-    std::io::copy(&mut file, &mut std::fs::File::create(&out)?)?;
-    Ok(out)
+    let file = WIN64.library_file(model_identifier);
+    shipped::unpack(fmu, WIN64.name(), &file, dir)
 }
 
 pub fn run(root: &Path) -> Result<()> {
