@@ -26,7 +26,7 @@ use std::time::Instant;
 use crate::compare::{self, Agreement};
 use crate::owned::{self, OwnedProcess};
 use crate::platform::AARCH64_LINUX;
-use crate::{cross, fmus, interrupt, paper, setup};
+use crate::{cross, fmus, interrupt, paper, setup, shipped};
 
 /// Debian's qemu-user for AArch64 and the aarch64 glibc it loads programs against
 /// (`libc6-arm64-cross`, a dependency of `libc6-dev-arm64-cross`).
@@ -75,20 +75,9 @@ fn runner() -> String {
 
 /// `binaries/aarch64-linux/<id>.so` of a packaged FMI 3.0 FMU, unpacked into `dir`.
 fn unpack_so(fmu: &Path, model_identifier: &str, dir: &Path) -> Result<PathBuf> {
-    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu)?)
-        .with_context(|| format!("opening {}", fmu.display()))?;
     let tuple = AARCH64_LINUX.fmi3_folder;
-    let file = format!(
-        "{model_identifier}.{}",
-        fmi3::package::library_extension(tuple)?
-    );
-    let entry = format!("binaries/{tuple}/{file}");
-    let mut packed = archive
-        .by_name(&entry)
-        .with_context(|| format!("{} has no {entry}", fmu.display()))?;
-    let out = dir.join(&file);
-    std::io::copy(&mut packed, &mut std::fs::File::create(&out)?)?;
-    Ok(out)
+    let extension = fmi3::package::library_extension(tuple)?;
+    shipped::unpack(fmu, tuple, &format!("{model_identifier}.{extension}"), dir)
 }
 
 /// The ELF `e_machine` of `binary` (little-endian, as every aarch64 Linux binary is).
@@ -102,17 +91,9 @@ fn elf_machine(binary: &Path) -> Result<u16> {
 
 /// The `NEEDED` libraries of ELF `binary` (`readelf -d` of the cross binutils).
 fn needed_libraries(binary: &Path) -> Result<Vec<String>> {
-    let readelf = format!("{}-readelf", cross::binutils_prefix(&AARCH64_LINUX)?);
-    let out = Command::new(&readelf)
-        .arg("-d")
-        .arg(binary)
-        .output()
-        .with_context(|| format!("cannot run {readelf}"))?;
-    if !out.status.success() {
-        bail!("{readelf} -d {} failed", binary.display());
-    }
+    let text = shipped::binutils(&AARCH64_LINUX, "readelf", "-d", binary)?;
     // " 0x0000000000000001 (NEEDED)  Shared library: [libc.so.6]"
-    Ok(String::from_utf8_lossy(&out.stdout)
+    Ok(text
         .lines()
         .filter(|l| l.contains("(NEEDED)"))
         .filter_map(|l| Some(l.split_once('[')?.1.split_once(']')?.0.to_string()))
@@ -133,16 +114,7 @@ fn check_binary(binary: &Path) -> Result<Vec<String>> {
     if needed.is_empty() {
         bail!("no NEEDED entries parsed from {}", binary.display());
     }
-    let foreign: Vec<&String> = needed
-        .iter()
-        .filter(|l| !SYSTEM_LIBRARIES.contains(&l.as_str()))
-        .collect();
-    if !foreign.is_empty() {
-        bail!(
-            "{} needs {foreign:?}, which not every aarch64 Linux has (allowed: {SYSTEM_LIBRARIES:?})",
-            binary.display()
-        );
-    }
+    shipped::check_allowed(binary, &needed, SYSTEM_LIBRARIES, "every aarch64 Linux")?;
     Ok(needed)
 }
 
