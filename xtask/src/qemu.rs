@@ -9,10 +9,10 @@
 //! 3. Under `qemu-aarch64 -L /usr/aarch64-linux-gnu` (cargo's target runner): the `fmi2` and
 //!    `fmi3` crates' unit tests, and the `paths` and hostile-input tests of `reliability`
 //!    through the shipped aarch64 `.so` files (`OCTOFTC_PLANT_SO` / `OCTOFTC_FTC_SO`).
-//! 4. The aarch64 `octoftc run` of `actuator_sensor` with every controller through the FMI 3.0
-//!    archives (so their `aarch64-linux` binaries), each against the same command of the
-//!    x86_64 runner (their `x86_64-linux` binaries): every metric within [`TOLERANCE`], the
-//!    largest difference printed.
+//! 4. The aarch64 `octoftc run` of `actuator_sensor` with every controller, and one `octoftc
+//!    paper`, through the FMI 3.0 archives (so their `aarch64-linux` binaries), each against the
+//!    same command of the x86_64 runner (their `x86_64-linux` binaries): every number within
+//!    [`TOLERANCE`], every text and verdict equal, the largest difference printed.
 //!
 //! qemu-user is no daemon: every process it runs is a foreground child of this stage, started
 //! in a process group of its own and stopped by its pid on an error or Ctrl-C
@@ -236,8 +236,49 @@ pub fn run(root: &Path) -> Result<()> {
     Ok(())
 }
 
-/// `octoftc run` of `actuator_sensor` with every controller, by the aarch64 runner under qemu
-/// and by the x86_64 runner, through the FMI 3.0 archives; metrics.json compared.
+/// The two runners of one comparison: the x86_64 one natively, the aarch64 one under qemu.
+struct Runners {
+    x86_64: PathBuf,
+    aarch64: PathBuf,
+}
+
+impl Runners {
+    /// `octoftc args… --plant-fmu P --controller-fmu C --out <scratch>/<arch>-<name>` by both
+    /// runners through the FMI 3.0 archives; returns the two output folders (x86_64, aarch64).
+    fn both(
+        &self,
+        args: &[&str],
+        fmi3_fmus: &[PathBuf],
+        scratch: &Path,
+        name: &str,
+    ) -> Result<(PathBuf, PathBuf)> {
+        let run = |arch: &str, mut command: Command| -> Result<PathBuf> {
+            let out = scratch.join(format!("{arch}-{name}"));
+            command
+                .args(args)
+                .arg("--plant-fmu")
+                .arg(&fmi3_fmus[0])
+                .arg("--controller-fmu")
+                .arg(&fmi3_fmus[1])
+                .arg("--out")
+                .arg(&out);
+            let log = scratch.join(format!("{arch}-{name}.log"));
+            run_owned("octoftc", &mut command, &log, false)?;
+            Ok(out)
+        };
+        let mut qemu = Command::new(QEMU);
+        qemu.args(["-L", SYSROOT]).arg(&self.aarch64);
+        Ok((
+            run("x86_64", Command::new(&self.x86_64))?,
+            run("aarch64", qemu)?,
+        ))
+    }
+}
+
+/// `octoftc run` of `actuator_sensor` with every controller and one `octoftc paper`, by the
+/// aarch64 runner under qemu and by the x86_64 runner, through the FMI 3.0 archives; their
+/// metrics.json, metrics.csv and claims.json compared. Both read the same files, so even the
+/// file locations they record must be equal.
 fn compare_runs(
     root: &Path,
     linux_octoftc: &Path,
@@ -246,44 +287,34 @@ fn compare_runs(
 ) -> Result<Agreement> {
     cross::build(root, &AARCH64_LINUX, &["octoftc"])?;
     interrupt::check()?;
-    let aarch64_octoftc =
-        cross::artefact_dir(root, &AARCH64_LINUX)?.join(AARCH64_LINUX.executable_file("octoftc"));
-    check_binary(&aarch64_octoftc)?;
+    let runners = Runners {
+        x86_64: linux_octoftc.to_path_buf(),
+        aarch64: cross::artefact_dir(root, &AARCH64_LINUX)?
+            .join(AARCH64_LINUX.executable_file("octoftc")),
+    };
+    let needed = check_binary(&runners.aarch64)?;
+    println!(
+        "qemu binary octoftc: AArch64 ELF, needs {}",
+        needed.join(", ")
+    );
     let read = |p: PathBuf| {
         std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
     };
     let mut overall = Agreement::new();
     for controller in CONTROLLERS {
-        let outs = [("x86_64", None), ("aarch64", Some(&aarch64_octoftc))].map(
-            |(arch, aarch64)| -> Result<PathBuf> {
-                let out = scratch.join(format!("{arch}-{controller}"));
-                let mut command = match aarch64 {
-                    Some(binary) => {
-                        let mut c = Command::new(QEMU);
-                        c.args(["-L", SYSROOT]).arg(binary);
-                        c
-                    }
-                    None => Command::new(linux_octoftc),
-                };
-                command
-                    .args(["run", "--scenario", "actuator_sensor", "--controller"])
-                    .arg(controller)
-                    .args(["--trace-every", "0", "--plant-fmu"])
-                    .arg(&fmi3_fmus[0])
-                    .arg("--controller-fmu")
-                    .arg(&fmi3_fmus[1])
-                    .arg("--out")
-                    .arg(&out)
-                    .current_dir(root);
-                let log = scratch.join(format!("{arch}-{controller}.log"));
-                run_owned("octoftc run", &mut command, &log, false)?;
-                Ok(out)
-            },
-        );
-        let [x86_64, aarch64] = outs;
+        let args = [
+            "run",
+            "--scenario",
+            "actuator_sensor",
+            "--controller",
+            controller,
+            "--trace-every",
+            "0",
+        ];
+        let (x86_64, aarch64) = runners.both(&args, fmi3_fmus, scratch, controller)?;
         let agreement = compare::json(
-            &read(x86_64?.join("metrics.json"))?,
-            &read(aarch64?.join("metrics.json"))?,
+            &read(x86_64.join("metrics.json"))?,
+            &read(aarch64.join("metrics.json"))?,
             TOLERANCE,
             &[],
         )
@@ -294,6 +325,24 @@ fn compare_runs(
             "qemu run actuator_sensor/{controller}: {} metrics, {}",
             agreement.numbers,
             agreement.describe()
+        );
+        overall.merge(&agreement);
+    }
+    let paper_started = Instant::now();
+    let (x86_64, aarch64) = runners.both(&["paper"], fmi3_fmus, scratch, "paper")?;
+    for file in ["metrics.csv", "claims.json"] {
+        let (a, b) = (read(x86_64.join(file))?, read(aarch64.join(file))?);
+        let agreement = if file.ends_with(".csv") {
+            compare::csv(&a, &b, TOLERANCE)
+        } else {
+            compare::json(&a, &b, TOLERANCE, &[])
+        }
+        .with_context(|| format!("paper {file}: aarch64 against x86_64"))?;
+        println!(
+            "qemu paper {file}: {} numbers, {} ({:.0} s for both paper runs)",
+            agreement.numbers,
+            agreement.describe(),
+            paper_started.elapsed().as_secs_f64()
         );
         overall.merge(&agreement);
     }
