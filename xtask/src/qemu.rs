@@ -172,18 +172,11 @@ pub fn run(root: &Path) -> Result<()> {
         .iter()
         .map(|f| fmus::fmi3_archive(root, f.model_identifier))
         .collect();
-    let sos = [
-        unpack_so(
-            &fmi3_fmus[0],
-            fmus::FMUS[0].model_identifier,
-            scratch.path(),
-        )?,
-        unpack_so(
-            &fmi3_fmus[1],
-            fmus::FMUS[1].model_identifier,
-            scratch.path(),
-        )?,
-    ];
+    let sos = fmus::FMUS
+        .iter()
+        .zip(&fmi3_fmus)
+        .map(|(f, fmu)| unpack_so(fmu, f.model_identifier, scratch.path()))
+        .collect::<Result<Vec<_>>>()?;
     for so in &sos {
         let needed = check_binary(so)?;
         println!(
