@@ -1,10 +1,12 @@
-//! Unpacking an `.fmu` (a zip archive) into a fresh temporary directory.
+//! Unpacking an `.fmu` (a zip archive) into a fresh temporary directory, and loading its binary.
+//! Public for `fmi3_import`: an FMI 3.0 archive is unpacked and loaded the same way.
 
 use std::borrow::Cow;
 use std::fs::File;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
+use libloading::Library;
 use tempfile::TempDir;
 use zip::ZipArchive;
 use zip::result::ZipError;
@@ -12,13 +14,13 @@ use zip::result::ZipError;
 use crate::error::Error;
 
 /// The file at the archive's root that every FMU has.
-pub(crate) const MODEL_DESCRIPTION: &str = "modelDescription.xml";
+pub const MODEL_DESCRIPTION: &str = "modelDescription.xml";
 
 /// Unpacks `fmu` into a new temporary directory (removed when the `TempDir` drops).
 ///
 /// Reading errors of the archive itself (truncated data, bad CRC, unsupported method) are
 /// [`Error::Zip`]; errors writing the unpacked files are [`Error::Io`].
-pub(crate) fn unpack(fmu: &Path) -> Result<TempDir, Error> {
+pub fn unpack(fmu: &Path) -> Result<TempDir, Error> {
     let zip_error = |source| Error::Zip {
         path: fmu.to_owned(),
         source,
@@ -75,6 +77,67 @@ pub(crate) fn unpack(fmu: &Path) -> Result<TempDir, Error> {
     Ok(dir)
 }
 
+/// The `fmiVersion` of an `.fmu`'s modelDescription.xml, read from the archive without
+/// unpacking it: which importer (`fmi2_import`, `fmi3_import`) opens it.
+///
+/// Errors as [`unpack`]'s, and [`Error::Description`] for XML that is not well formed or
+/// has no `fmiVersion`.
+pub fn fmi_version(fmu: &Path) -> Result<String, Error> {
+    let zip_error = |source| Error::Zip {
+        path: fmu.to_owned(),
+        source,
+    };
+    let file = File::open(fmu).map_err(|source| Error::Io {
+        path: fmu.to_owned(),
+        source,
+    })?;
+    let mut archive = ZipArchive::new(file).map_err(zip_error)?;
+    let mut text = String::new();
+    match archive.by_name(MODEL_DESCRIPTION) {
+        Ok(mut entry) => entry
+            .read_to_string(&mut text)
+            .map_err(|e| zip_error(ZipError::Io(e)))?,
+        Err(ZipError::FileNotFound) => {
+            return Err(Error::MissingModelDescription {
+                path: fmu.to_owned(),
+            });
+        }
+        Err(e) => return Err(zip_error(e)),
+    };
+    let described = |source| Error::Description {
+        file: format!("{}/{MODEL_DESCRIPTION}", fmu.display()),
+        source: Box::new(source),
+    };
+    let root = crate::xml::parse(&text).map_err(described)?;
+    crate::xml::required(&root, "fmiVersion")
+        .map(|v| v.trim().to_owned())
+        .map_err(described)
+}
+
+/// `dlopen` with `RTLD_NOW | RTLD_LOCAL`: unresolved symbols fail here, with the loader's
+/// message, rather than at the first call; the FMU's symbols stay out of the global scope
+/// so several FMUs (all exporting `fmi2DoStep`) cannot clash.
+pub fn load(binary: &Path) -> Result<Library, Error> {
+    let error = |source| Error::LoadLibrary {
+        path: binary.to_owned(),
+        source,
+    };
+    #[cfg(unix)]
+    {
+        use libloading::os::unix::{Library as UnixLibrary, RTLD_LOCAL, RTLD_NOW};
+        // SAFETY: loading runs the FMU's initialisers; trusting the FMU's code is inherent
+        // to importing it.
+        unsafe { UnixLibrary::open(Some(binary), RTLD_NOW | RTLD_LOCAL) }
+            .map(Library::from)
+            .map_err(error)
+    }
+    #[cfg(not(unix))]
+    {
+        // SAFETY: as above.
+        unsafe { Library::new(binary) }.map_err(error)
+    }
+}
+
 /// The platform folder under `binaries/` for this build (FMI 2.0 §2.3 names:
 /// `linux64`, `darwin64`, `win64`, …).
 pub(crate) const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
@@ -92,7 +155,7 @@ pub(crate) const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch =
 };
 
 /// The shared-library suffix of this platform.
-pub(crate) const LIBRARY_SUFFIX: &str = if cfg!(target_os = "windows") {
+pub const LIBRARY_SUFFIX: &str = if cfg!(target_os = "windows") {
     "dll"
 } else if cfg!(target_os = "macos") {
     "dylib"

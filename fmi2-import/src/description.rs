@@ -4,10 +4,11 @@
 use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
-use std::str::FromStr;
 
 use crate::error::{DescriptionError, Error, Mismatch};
-use crate::xml::{self, Element};
+use crate::xml::{
+    self, Element, INT, flag, invalid, optional, optional_bool, optional_real, parse_enum, required,
+};
 
 /// An FMI 2.0 value reference.
 pub type ValueReference = u32;
@@ -211,6 +212,10 @@ impl fmt::Display for VarType {
     }
 }
 
+/// An enumeration of modelDescription.xml spellings with `as_str`, `FromStr`, `Display` and the
+/// `EXPECTED` list for messages (also used by `fmi3_import` for FMI 3.0's enumerations).
+#[doc(hidden)]
+#[macro_export]
 macro_rules! xml_enum {
     ($(#[$doc:meta])* $name:ident { $($variant:ident = $text:literal),+ $(,)? }) => {
         $(#[$doc])*
@@ -225,18 +230,19 @@ macro_rules! xml_enum {
                 match self { $($name::$variant => $text),+ }
             }
 
-            const EXPECTED: &'static str = concat!("one of", $(" \"", $text, "\""),+);
+            /// The accepted spellings, for messages.
+            pub const EXPECTED: &'static str = concat!("one of", $(" \"", $text, "\""),+);
         }
 
-        impl FromStr for $name {
+        impl ::std::str::FromStr for $name {
             type Err = ();
             fn from_str(s: &str) -> Result<Self, ()> {
                 match s { $($text => Ok($name::$variant),)+ _ => Err(()) }
             }
         }
 
-        impl fmt::Display for $name {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        impl ::std::fmt::Display for $name {
+            fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
                 f.write_str(self.as_str())
             }
         }
@@ -462,26 +468,31 @@ impl ModelDescription {
 
     /// Up to three names within a small edit distance (or sharing the part before `[`).
     fn suggestions(&self, name: &str) -> Vec<String> {
-        let limit = (name.chars().count() / 3).clamp(1, 3);
-        let mut scored: Vec<(usize, &str)> = self
-            .variables
-            .iter()
-            .filter_map(|v| {
-                let d = edit_distance(name, &v.name);
-                let same_array = match (name.split_once('['), v.name.split_once('[')) {
-                    (Some((a, _)), Some((b, _))) => a == b,
-                    _ => false,
-                };
-                (d <= limit || same_array).then_some((d, v.name.as_str()))
-            })
-            .collect();
-        scored.sort();
-        scored
-            .into_iter()
-            .take(3)
-            .map(|(_, n)| n.to_owned())
-            .collect()
+        nearest_names(name, self.variables.iter().map(|v| v.name.as_str()))
     }
+}
+
+/// Up to three of `names` within a small edit distance of `name` (or sharing the part before
+/// `[`), closest first: the "did you mean" of an unknown variable (shared with `fmi3_import`).
+pub fn nearest_names<'a>(name: &str, names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    let limit = (name.chars().count() / 3).clamp(1, 3);
+    let mut scored: Vec<(usize, &str)> = names
+        .into_iter()
+        .filter_map(|candidate| {
+            let d = edit_distance(name, candidate);
+            let same_array = match (name.split_once('['), candidate.split_once('[')) {
+                (Some((a, _)), Some((b, _))) => a == b,
+                _ => false,
+            };
+            (d <= limit || same_array).then_some((d, candidate))
+        })
+        .collect();
+    scored.sort();
+    scored
+        .into_iter()
+        .take(3)
+        .map(|(_, n)| n.to_owned())
+        .collect()
 }
 
 /// Levenshtein distance over chars (names are short).
@@ -505,76 +516,6 @@ fn edit_distance(a: &str, b: &str) -> usize {
 // ---------------------------------------------------------------------------------------
 // Parsing
 // ---------------------------------------------------------------------------------------
-
-fn required<'e>(e: &'e Element, attribute: &'static str) -> Result<&'e str, DescriptionError> {
-    e.attr(attribute)
-        .ok_or_else(|| DescriptionError::MissingAttribute {
-            element: e.label(),
-            attribute,
-            line: e.line,
-        })
-}
-
-fn invalid(e: &Element, attribute: &str, value: &str, expected: &str) -> DescriptionError {
-    DescriptionError::InvalidAttribute {
-        element: e.label(),
-        attribute: attribute.to_owned(),
-        value: value.to_owned(),
-        expected: expected.to_owned(),
-        line: e.line,
-    }
-}
-
-/// An optional attribute parsed with `FromStr`; `expected` describes the type for errors.
-fn optional<T: FromStr>(
-    e: &Element,
-    attribute: &str,
-    expected: &str,
-) -> Result<Option<T>, DescriptionError> {
-    match e.attr(attribute) {
-        None => Ok(None),
-        Some(v) => v
-            .trim()
-            .parse()
-            .map(Some)
-            .map_err(|_| invalid(e, attribute, v, expected)),
-    }
-}
-
-/// xs:boolean: `true`, `false`, `1`, `0`.
-fn parse_bool(v: &str) -> Option<bool> {
-    match v.trim() {
-        "true" | "1" => Some(true),
-        "false" | "0" => Some(false),
-        _ => None,
-    }
-}
-
-fn optional_bool(e: &Element, attribute: &str) -> Result<Option<bool>, DescriptionError> {
-    match e.attr(attribute) {
-        None => Ok(None),
-        Some(v) => parse_bool(v)
-            .map(Some)
-            .ok_or_else(|| invalid(e, attribute, v, "a boolean (true/false)")),
-    }
-}
-
-fn flag(e: &Element, attribute: &str) -> Result<bool, DescriptionError> {
-    Ok(optional_bool(e, attribute)?.unwrap_or(false))
-}
-
-const REAL: &str = "a real number";
-const INT: &str = "a 32-bit integer";
-
-/// xs:double accepts INF, -INF and NaN, which Rust's parser spells differently.
-fn optional_real(e: &Element, attribute: &str) -> Result<Option<f64>, DescriptionError> {
-    match e.attr(attribute).map(str::trim) {
-        Some("INF") => Ok(Some(f64::INFINITY)),
-        Some("-INF") => Ok(Some(f64::NEG_INFINITY)),
-        Some("NaN") => Ok(Some(f64::NAN)),
-        _ => optional(e, attribute, REAL),
-    }
-}
 
 fn from_root(root: &Element) -> Result<ModelDescription, DescriptionError> {
     if root.name != "fmiModelDescription" {
@@ -713,20 +654,6 @@ fn parse_type_definitions(
         }
     }
     Ok(units)
-}
-
-fn parse_enum<T: FromStr>(
-    e: &Element,
-    attribute: &str,
-    expected: &'static str,
-) -> Result<Option<T>, DescriptionError> {
-    match e.attr(attribute) {
-        None => Ok(None),
-        Some(v) => v
-            .parse()
-            .map(Some)
-            .map_err(|_| invalid(e, attribute, v, expected)),
-    }
 }
 
 fn parse_scalar_variable(

@@ -57,6 +57,19 @@ impl Status {
     }
 }
 
+impl Status {
+    /// The status as the standard of `function` spells it: `fmi3Error` for an `fmi3…`
+    /// function (`fmi3_import` shares these types; the values 0–4 are the same in FMI 3.0).
+    pub fn spelled_for(self, function: &str) -> String {
+        let text = self.to_string();
+        if function.starts_with("fmi3") {
+            text.replacen("fmi2", "fmi3", 1)
+        } else {
+            text
+        }
+    }
+}
+
 impl fmt::Display for Status {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -123,7 +136,9 @@ impl fmt::Display for CallError {
         write!(
             f,
             "{} returned {} (instance `{}`)",
-            self.function, self.status, self.instance
+            self.function,
+            self.status.spelled_for(self.function),
+            self.instance
         )?;
         if self.messages.is_empty() {
             f.write_str("; the FMU logged nothing during the call")

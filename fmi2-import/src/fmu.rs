@@ -73,7 +73,7 @@ impl Fmu {
             });
         }
 
-        let library = load(&binary)?;
+        let library = archive::load(&binary)?;
         // SAFETY: the binary is an FMI 2.0 FMU by its modelDescription.xml; the table is
         // stored next to the library and dropped before it (field order of `Shared`).
         let api = unsafe { Api::resolve(&library, &binary, cs)? };
@@ -192,30 +192,6 @@ unsafe fn c_text(p: *const std::ffi::c_char) -> String {
     } else {
         // SAFETY: forwarded to the caller.
         unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
-/// `dlopen` with `RTLD_NOW | RTLD_LOCAL`: unresolved symbols fail here, with the loader's
-/// message, rather than at the first call; the FMU's symbols stay out of the global scope
-/// so several FMUs (all exporting `fmi2DoStep`) cannot clash.
-fn load(binary: &Path) -> Result<Library, Error> {
-    let error = |source| Error::LoadLibrary {
-        path: binary.to_owned(),
-        source,
-    };
-    #[cfg(unix)]
-    {
-        use libloading::os::unix::{Library as UnixLibrary, RTLD_LOCAL, RTLD_NOW};
-        // SAFETY: loading runs the FMU's initialisers; trusting the FMU's code is inherent
-        // to importing it.
-        unsafe { UnixLibrary::open(Some(binary), RTLD_NOW | RTLD_LOCAL) }
-            .map(Library::from)
-            .map_err(error)
-    }
-    #[cfg(not(unix))]
-    {
-        // SAFETY: as above.
-        unsafe { Library::new(binary) }.map_err(error)
     }
 }
 

@@ -64,24 +64,25 @@
 
 #![warn(missing_docs)]
 
-mod archive;
+pub mod archive;
 mod description;
 mod error;
 mod ffi;
 mod fmu;
 mod instance;
 mod logging;
-mod xml;
+pub mod xml;
 
 pub use archive::file_uri;
 pub use description::{
     Causality, CoSimulation, DefaultExperiment, Expected, Initial, ModelDescription,
     ModelStructure, ScalarVariable, Unknown, ValueReference, VarType, Variability, VariableKind,
+    nearest_names,
 };
 pub use error::{CallError, DescriptionError, Error, Mismatch, Outcome, Status};
 pub use fmu::Fmu;
 pub use instance::{FmuState, Instance, InstanceOptions};
-pub use logging::{Echo, LogMessage};
+pub use logging::{Echo, LogBuffer, LogMessage};
 
 /// The `binaries/` sub-folder this build loads from (`linux64` on x86-64 Linux).
 pub const PLATFORM: &str = archive::PLATFORM;

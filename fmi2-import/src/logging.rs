@@ -58,8 +58,9 @@ impl fmt::Debug for Echo {
     }
 }
 
-/// The messages of one instance: a bounded queue of (sequence number, message).
-pub(crate) struct LogBuffer {
+/// The messages of one instance: a bounded queue of (sequence number, message). Public for
+/// `fmi3_import`, whose (non-variadic) FMI 3.0 logger fills the same buffer.
+pub struct LogBuffer {
     queue: Mutex<VecDeque<(u64, LogMessage)>>,
     next: AtomicU64,
     capacity: usize,
@@ -67,6 +68,7 @@ pub(crate) struct LogBuffer {
 }
 
 impl LogBuffer {
+    /// Keeps the last `capacity` messages (at least one) and echoes each as `echo` says.
     pub fn new(capacity: usize, echo: Echo) -> Self {
         LogBuffer {
             queue: Mutex::new(VecDeque::new()),
@@ -88,6 +90,7 @@ impl LogBuffer {
         self.queue.lock().unwrap_or_else(|e| e.into_inner())
     }
 
+    /// Echoes and stores one message, dropping the oldest when full.
     pub fn push(&self, message: LogMessage) {
         match &self.echo {
             Echo::Off => {}
@@ -102,6 +105,7 @@ impl LogBuffer {
         queue.push_back((seq, message));
     }
 
+    /// The messages stored since [`mark`](Self::mark) returned `mark`.
     pub fn since(&self, mark: u64) -> Vec<LogMessage> {
         self.lock()
             .iter()
@@ -110,10 +114,12 @@ impl LogBuffer {
             .collect()
     }
 
+    /// A copy of every stored message, oldest first.
     pub fn snapshot(&self) -> Vec<LogMessage> {
         self.lock().iter().map(|(_, m)| m.clone()).collect()
     }
 
+    /// Every stored message, oldest first, removing them.
     pub fn take(&self) -> Vec<LogMessage> {
         self.lock().drain(..).map(|(_, m)| m).collect()
     }

@@ -1,5 +1,10 @@
 //! A minimal element tree over quick-xml: modelDescription.xml is small and read once, and
 //! walking a tree gives clearer errors (element, attribute, line) than a streaming state machine.
+//!
+//! Public for `fmi3_import`, which reads FMI 3.0's modelDescription.xml with the same tree and
+//! the same attribute helpers (one home for how a bad attribute is reported).
+
+use std::str::FromStr;
 
 use quick_xml::XmlVersion;
 use quick_xml::events::{BytesStart, Event};
@@ -9,14 +14,19 @@ use crate::error::DescriptionError;
 
 /// One element: its name, attributes in document order, child elements, and 1-based line.
 #[derive(Debug)]
-pub(crate) struct Element {
+pub struct Element {
+    /// The tag name.
     pub name: String,
+    /// `(name, normalized value)` in document order.
     pub attributes: Vec<(String, String)>,
+    /// Child elements in document order.
     pub children: Vec<Element>,
+    /// 1-based line of the start tag.
     pub line: usize,
 }
 
 impl Element {
+    /// The value of attribute `key`.
     pub fn attr(&self, key: &str) -> Option<&str> {
         self.attributes
             .iter()
@@ -24,10 +34,12 @@ impl Element {
             .map(|(_, v)| v.as_str())
     }
 
+    /// The first child element named `name`.
     pub fn child(&self, name: &str) -> Option<&Element> {
         self.children.iter().find(|c| c.name == name)
     }
 
+    /// Every child element named `name`.
     pub fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Element> + 'a {
         self.children.iter().filter(move |c| c.name == name)
     }
@@ -65,7 +77,7 @@ impl LineCounter<'_> {
 }
 
 /// Parses a whole document and returns its root element.
-pub(crate) fn parse(text: &str) -> Result<Element, DescriptionError> {
+pub fn parse(text: &str) -> Result<Element, DescriptionError> {
     let mut reader = Reader::from_str(text);
     reader.config_mut().trim_text(true);
     reader.config_mut().check_end_names = true;
@@ -164,6 +176,111 @@ fn element_from(start: &BytesStart<'_>, line: usize) -> Result<Element, Descript
         children: Vec::new(),
         line,
     })
+}
+
+// ---------------------------------------------------------------------------------------
+// Attribute helpers: each error names the element, the attribute and the line.
+// ---------------------------------------------------------------------------------------
+
+/// A required attribute.
+pub fn required<'e>(e: &'e Element, attribute: &'static str) -> Result<&'e str, DescriptionError> {
+    e.attr(attribute)
+        .ok_or_else(|| DescriptionError::MissingAttribute {
+            element: e.label(),
+            attribute,
+            line: e.line,
+        })
+}
+
+/// An [`DescriptionError::InvalidAttribute`] for `attribute`=`value` of `e`.
+pub fn invalid(e: &Element, attribute: &str, value: &str, expected: &str) -> DescriptionError {
+    DescriptionError::InvalidAttribute {
+        element: e.label(),
+        attribute: attribute.to_owned(),
+        value: value.to_owned(),
+        expected: expected.to_owned(),
+        line: e.line,
+    }
+}
+
+/// An optional attribute parsed with `FromStr`; `expected` describes the type for errors.
+pub fn optional<T: FromStr>(
+    e: &Element,
+    attribute: &str,
+    expected: &str,
+) -> Result<Option<T>, DescriptionError> {
+    match e.attr(attribute) {
+        None => Ok(None),
+        Some(v) => v
+            .trim()
+            .parse()
+            .map(Some)
+            .map_err(|_| invalid(e, attribute, v, expected)),
+    }
+}
+
+/// xs:boolean: `true`, `false`, `1`, `0`.
+pub fn parse_bool(v: &str) -> Option<bool> {
+    match v.trim() {
+        "true" | "1" => Some(true),
+        "false" | "0" => Some(false),
+        _ => None,
+    }
+}
+
+/// An optional xs:boolean attribute.
+pub fn optional_bool(e: &Element, attribute: &str) -> Result<Option<bool>, DescriptionError> {
+    match e.attr(attribute) {
+        None => Ok(None),
+        Some(v) => parse_bool(v)
+            .map(Some)
+            .ok_or_else(|| invalid(e, attribute, v, "a boolean (true/false)")),
+    }
+}
+
+/// An optional xs:boolean attribute, false when absent (the capability flags).
+pub fn flag(e: &Element, attribute: &str) -> Result<bool, DescriptionError> {
+    Ok(optional_bool(e, attribute)?.unwrap_or(false))
+}
+
+/// What a real attribute must be, for messages.
+pub const REAL: &str = "a real number";
+/// What a 32-bit integer attribute must be, for messages.
+pub const INT: &str = "a 32-bit integer";
+
+/// xs:double, which accepts INF, -INF and NaN (Rust's parser spells them differently).
+pub fn parse_real(v: &str) -> Option<f64> {
+    match v.trim() {
+        "INF" => Some(f64::INFINITY),
+        "-INF" => Some(f64::NEG_INFINITY),
+        "NaN" => Some(f64::NAN),
+        other => other.parse().ok(),
+    }
+}
+
+/// An optional xs:double attribute.
+pub fn optional_real(e: &Element, attribute: &str) -> Result<Option<f64>, DescriptionError> {
+    match e.attr(attribute) {
+        None => Ok(None),
+        Some(v) => parse_real(v)
+            .map(Some)
+            .ok_or_else(|| invalid(e, attribute, v, REAL)),
+    }
+}
+
+/// An optional attribute with one of an enumeration's spellings (`expected` lists them).
+pub fn parse_enum<T: FromStr>(
+    e: &Element,
+    attribute: &str,
+    expected: &'static str,
+) -> Result<Option<T>, DescriptionError> {
+    match e.attr(attribute) {
+        None => Ok(None),
+        Some(v) => v
+            .parse()
+            .map(Some)
+            .map_err(|_| invalid(e, attribute, v, expected)),
+    }
 }
 
 #[cfg(test)]

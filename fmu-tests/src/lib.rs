@@ -61,6 +61,42 @@ pub fn packaged_fmus() -> &'static PackagedFmus {
     })
 }
 
+/// The FMI 3.0 archives of the two FMUs: `OCTOROTOR_PLANT_FMU3` / `OCTOROTOR_FTC_FMU3` when
+/// both name files (as `tests/test_fmi3.py` reads them), else `fmi3/<name>` beside the packaged
+/// FMI 2.0 FMUs (where `cargo xtask fmus` writes them, built as [`packaged_fmus`] builds).
+pub fn packaged_fmi3_fmus() -> &'static PackagedFmus {
+    static FMUS: OnceLock<PackagedFmus> = OnceLock::new();
+    FMUS.get_or_init(|| {
+        let given = |var: &str| {
+            std::env::var_os(var)
+                .map(PathBuf::from)
+                .filter(|p| p.is_file())
+        };
+        if let (Some(plant), Some(ftc)) =
+            (given("OCTOROTOR_PLANT_FMU3"), given("OCTOROTOR_FTC_FMU3"))
+        {
+            return PackagedFmus { plant, ftc };
+        }
+        let fmi2 = packaged_fmus();
+        let beside = |p: &Path| {
+            let file = p.file_name().expect("an .fmu file name");
+            p.parent().unwrap_or(Path::new(".")).join("fmi3").join(file)
+        };
+        let fmus = PackagedFmus {
+            plant: beside(&fmi2.plant),
+            ftc: beside(&fmi2.ftc),
+        };
+        for p in [&fmus.plant, &fmus.ftc] {
+            assert!(
+                p.is_file(),
+                "the FMI 3.0 archive `{}` is missing (cargo xtask fmus writes it)",
+                p.display()
+            );
+        }
+        fmus
+    })
+}
+
 /// `target/<profile>/<library>` of cdylib crate `package`, built (`cargo build -p package
 /// --lib`, a no-op when up to date) in the profile of the test binary calling this.
 pub fn cdylib(package: &str, library: &str) -> PathBuf {

@@ -1,12 +1,14 @@
 //! # octoftc — the paper's study through the FMUs
 //!
-//! The `octoftc` binary is an FMI 2.0 Co-Simulation master for the plant FMU
+//! The `octoftc` binary is an FMI 2.0 and FMI 3.0 Co-Simulation master for the plant FMU
 //! (`octorotor_plant.fmu`) and the controller FMU (`octorotor_ftc.fmu`): it loads them through
-//! the C ABI (`fmi2_import`: unzip, `dlopen`), connects them as `sim::fmu_names::CONNECTIONS`
+//! the C ABI (`fmi2_import` or `fmi3_import`, as each archive's `fmiVersion` says: unzip,
+//! `dlopen`), connects them as `sim::fmu_names::CONNECTIONS`
 //! declares and steps them in the Gauss–Seidel order of SPEC §9. Modules, one job each:
 //!
 //! - [`spec`]: what a run is (scenario, controller, faults, overrides, grid) and its FMU
 //!   parameter values;
+//! - [`fmus`]: one FMU of either standard, seen under the FMI 2.0 names;
 //! - [`master`]: the FMUs, the connections and the stepping loop → a `sim::Trace`;
 //! - [`evaluate`]: a run scored with `sim::metrics` (the native loop's metrics code), streamed;
 //! - [`interrupt`]: Ctrl-C and SIGTERM as an orderly stop (no partial output);
@@ -21,6 +23,7 @@
 
 pub mod evaluate;
 pub mod figures;
+pub mod fmus;
 pub mod interrupt;
 pub mod master;
 pub mod output;

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result, anyhow};
 use clap::{Args, Parser, Subcommand};
 use octoftc::evaluate::{GainsInfo, evaluate_streaming};
+use octoftc::fmus::FmiVersion;
 use octoftc::output::{self, MetricsJson, OutputDir, RunInfo};
 use octoftc::sweep::{self, Mode, Success, Sweep};
 use octoftc::{ClosedLoopFmus, ControllerChoice, RunSpec, paper, params};
@@ -113,12 +114,20 @@ struct MergeArgs {
 /// Where the two FMUs are.
 #[derive(Args, Clone)]
 struct FmuArgs {
-    /// The plant FMU [default: target/fmu/octorotor_plant.fmu]
-    #[arg(long, env = "OCTOROTOR_PLANT_FMU", value_name = "FILE")]
+    /// The plant FMU, FMI 2.0 or 3.0 (its archive says which) [default: $OCTOROTOR_PLANT_FMU,
+    /// else target/fmu/octorotor_plant.fmu; with --fmi 3: $OCTOROTOR_PLANT_FMU3, else
+    /// target/fmu/fmi3/octorotor_plant.fmu]
+    #[arg(long, value_name = "FILE")]
     plant_fmu: Option<PathBuf>,
-    /// The controller FMU [default: target/fmu/octorotor_ftc.fmu]
-    #[arg(long, env = "OCTOROTOR_FTC_FMU", value_name = "FILE")]
+    /// The controller FMU, FMI 2.0 or 3.0 [default: $OCTOROTOR_FTC_FMU, else
+    /// target/fmu/octorotor_ftc.fmu; with --fmi 3: $OCTOROTOR_FTC_FMU3, else
+    /// target/fmu/fmi3/octorotor_ftc.fmu]
+    #[arg(long, value_name = "FILE")]
     controller_fmu: Option<PathBuf>,
+    /// Which standard's FMUs to run: 2 (FMI 2.0) or 3 (FMI 3.0); picks the default FMUs and
+    /// refuses a named FMU of the other standard [default: 2, or what --plant-fmu is]
+    #[arg(long, value_name = "2|3", value_parser = clap::value_parser!(u8).range(2..=3))]
+    fmi: Option<u8>,
     /// A gains file for the controller FMU (its `gains_file`) [default: the FMU's own]
     #[arg(long, value_name = "FILE")]
     gains: Option<PathBuf>,
@@ -213,16 +222,47 @@ fn default_fmu(name: &str) -> PathBuf {
 }
 
 impl FmuArgs {
+    /// `--X-fmu`, else the standard's environment variable, else its default file.
+    fn path(&self, given: &Option<PathBuf>, file: &str, env2: &str) -> PathBuf {
+        let (env, default) = match self.fmi {
+            Some(3) => (format!("{env2}3"), format!("fmi3/{file}")),
+            _ => (env2.to_string(), file.to_string()),
+        };
+        given
+            .clone()
+            .or_else(|| std::env::var_os(env).map(PathBuf::from))
+            .unwrap_or_else(|| default_fmu(&default))
+    }
+
     fn open(&self) -> Result<ClosedLoopFmus> {
-        let plant = self
-            .plant_fmu
-            .clone()
-            .unwrap_or_else(|| default_fmu("octorotor_plant.fmu"));
-        let controller = self
-            .controller_fmu
-            .clone()
-            .unwrap_or_else(|| default_fmu("octorotor_ftc.fmu"));
-        ClosedLoopFmus::open(&plant, &controller)
+        let plant = self.path(
+            &self.plant_fmu,
+            "octorotor_plant.fmu",
+            "OCTOROTOR_PLANT_FMU",
+        );
+        let controller = self.path(
+            &self.controller_fmu,
+            "octorotor_ftc.fmu",
+            "OCTOROTOR_FTC_FMU",
+        );
+        let fmus = ClosedLoopFmus::open(&plant, &controller)?;
+        if let Some(n) = self.fmi {
+            let wanted = if n == 3 {
+                FmiVersion::Fmi3
+            } else {
+                FmiVersion::Fmi2
+            };
+            for fmu in [fmus.plant(), fmus.controller()] {
+                if fmu.version() != wanted {
+                    anyhow::bail!(
+                        "--fmi {n}: `{}` is an {} FMU",
+                        fmu.path().display(),
+                        fmu.version().name()
+                    );
+                }
+            }
+        }
+        Ok(fmus)
     }
 
     /// `--plant`'s airframe, or SPEC §2's.

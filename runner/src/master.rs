@@ -1,54 +1,54 @@
-//! The co-simulation master: the plant and controller FMUs, loaded through the FMI 2.0 C ABI
-//! (`fmi2_import`), connected as [`sim::fmu_names::CONNECTIONS`] declares, stepped with a fixed
-//! communication step in the Gauss–Seidel order of SPEC §9.
+//! The co-simulation master: the plant and controller FMUs — FMI 2.0 or FMI 3.0, each loaded
+//! through the C ABI by its importer ([`crate::fmus`]) — connected as
+//! [`sim::fmu_names::CONNECTIONS`] declares, stepped with a fixed communication step in the
+//! Gauss–Seidel order of SPEC §9.
 //!
 //! Step k at t_k = k·h (a product, never a sum, so the grid is the native loop's bit for bit):
 //! read the plant's outputs y(t_k); set the controller's inputs from them; `doStep` the
 //! controller (u from y(t_k)); read its outputs; set the plant's inputs from them; record the
 //! sample (plant outputs before its step, controller outputs after its step: what
 //! `sim::simulate` records); `doStep` the plant. Every value-reference and value array is
-//! allocated before the first step; the loop itself does not allocate. A run either hands each
+//! allocated before the first step; the loop itself does not allocate. With FMI 3.0 a read is
+//! one `fmi3GetFloat64` of every output array and a write one `fmi3SetFloat64` per connected
+//! array; with FMI 2.0 one `fmi2GetReal` / `fmi2SetReal` of the scalars. A run either hands each
 //! sample to a sink as it is taken ([`ClosedLoopFmus::run_streaming`]: memory independent of the
 //! duration) or keeps them all ([`ClosedLoopFmus::run`], for the tests against the native loop).
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2_import::{
-    Causality, Expected, Fmu, Instance, InstanceOptions, ModelDescription, ValueReference, VarType,
-};
+use fmi2_import::{Causality, Expected, VarType};
 use ftc::reference::paper_reference;
 use sim::fmu_names::{self, CONNECTIONS, CONTROLLER_OUTPUTS, PLANT_OUTPUTS, Side};
 use sim::{Sample, Termination, Trace};
 
-use crate::spec::{RunSpec, Value};
+use crate::fmus::{FmiVersion, LoopFmu, Reader, Slave, Writer};
+use crate::spec::RunSpec;
 
-/// How the outputs of one side feed the inputs of the other: `inputs[j] ← outputs[source[j]]`.
-#[derive(Debug, Clone)]
-struct Links {
-    /// Index into the source side's recorded-output array.
-    source: Vec<usize>,
-    /// Value references of the destination inputs.
-    inputs: Vec<ValueReference>,
-}
-
-/// Value references of everything the loop reads and writes, resolved once per FMU pair.
+/// What the loop reads from and writes to each FMU, resolved once per FMU pair.
 #[derive(Debug, Clone)]
 struct Wiring {
     /// The plant's outputs in [`PLANT_OUTPUTS`] order (what a sample records).
-    plant_outputs: Vec<ValueReference>,
+    plant_outputs: Reader,
     /// The controller's outputs in [`CONTROLLER_OUTPUTS`] order.
-    controller_outputs: Vec<ValueReference>,
-    to_controller: Links,
-    to_plant: Links,
+    controller_outputs: Reader,
+    /// The controller's inputs, from the plant's outputs.
+    to_controller: Writer,
+    /// The plant's inputs, from the controller's outputs.
+    to_plant: Writer,
+}
+
+fn blocks(side: Side) -> &'static [(&'static str, usize)] {
+    match side {
+        Side::Plant => &PLANT_OUTPUTS,
+        Side::Controller => &CONTROLLER_OUTPUTS,
+    }
 }
 
 /// The interface a master needs from each FMU: every connected input, every recorded output.
 fn expected(side: Side) -> (Vec<String>, Vec<String>) {
-    let outputs = fmu_names::names(match side {
-        Side::Plant => &PLANT_OUTPUTS,
-        Side::Controller => &CONTROLLER_OUTPUTS,
-    });
+    let outputs = fmu_names::names(blocks(side));
     let inputs = CONNECTIONS
         .iter()
         .filter(|c| c.to == side)
@@ -57,39 +57,34 @@ fn expected(side: Side) -> (Vec<String>, Vec<String>) {
     (inputs, outputs)
 }
 
-impl Wiring {
-    fn resolve(plant: &ModelDescription, controller: &ModelDescription) -> Result<Self> {
-        let description = |side| match side {
-            Side::Plant => plant,
-            Side::Controller => controller,
-        };
-        let outputs = |side| -> Result<Vec<ValueReference>> {
-            let (_, names) = expected(side);
-            Ok(description(side).vrs_real(&names)?)
-        };
-        let links = |to: Side| -> Result<Links> {
-            let (mut source, mut inputs) = (Vec::new(), Vec::new());
-            for c in CONNECTIONS.iter().filter(|c| c.to == to) {
-                let recorded = fmu_names::names(match c.from {
-                    Side::Plant => &PLANT_OUTPUTS,
-                    Side::Controller => &CONTROLLER_OUTPUTS,
-                });
-                for (output, input) in c.pairs() {
-                    let i = recorded
-                        .iter()
-                        .position(|n| *n == output)
-                        .ok_or_else(|| anyhow!("connection source `{output}` is not recorded"))?;
-                    source.push(i);
-                    inputs.push(description(to).vr_real(&input)?);
+/// The connections into `to`: (input base name, length, range of the source's recorded array).
+fn inputs_of(to: Side) -> Result<Vec<(&'static str, usize, Range<usize>)>> {
+    CONNECTIONS
+        .iter()
+        .filter(|c| c.to == to)
+        .map(|c| {
+            let mut offset = 0;
+            for &(base, len) in blocks(c.from) {
+                if base == c.output {
+                    if len != c.len {
+                        bail!("connection source `{base}` has {len} values, not {}", c.len);
+                    }
+                    return Ok((c.input, c.len, offset..offset + len));
                 }
+                offset += len;
             }
-            Ok(Links { source, inputs })
-        };
+            Err(anyhow!("connection source `{}` is not recorded", c.output))
+        })
+        .collect()
+}
+
+impl Wiring {
+    fn resolve(plant: &LoopFmu, controller: &LoopFmu) -> Result<Self> {
         Ok(Wiring {
-            plant_outputs: outputs(Side::Plant)?,
-            controller_outputs: outputs(Side::Controller)?,
-            to_controller: links(Side::Controller)?,
-            to_plant: links(Side::Plant)?,
+            plant_outputs: plant.reader(&PLANT_OUTPUTS)?,
+            controller_outputs: controller.reader(&CONTROLLER_OUTPUTS)?,
+            to_controller: controller.writer(&inputs_of(Side::Controller)?)?,
+            to_plant: plant.writer(&inputs_of(Side::Plant)?)?,
         })
     }
 }
@@ -97,8 +92,8 @@ impl Wiring {
 /// The two FMUs of the closed loop, opened and checked against the connections.
 #[derive(Debug, Clone)]
 pub struct ClosedLoopFmus {
-    plant: Fmu,
-    controller: Fmu,
+    plant: LoopFmu,
+    controller: LoopFmu,
     wiring: Wiring,
 }
 
@@ -124,7 +119,7 @@ const CONTROLLER_PARAMETERS: [(&str, VarType); 3] = [
     ("gains_file", VarType::String),
 ];
 
-fn check(fmu: &Fmu, side: Side, parameters: &[(String, VarType)]) -> Result<()> {
+fn check(fmu: &LoopFmu, side: Side, parameters: &[(String, VarType)]) -> Result<()> {
     let (inputs, outputs) = expected(side);
     let mut wanted: Vec<Expected<'_>> = Vec::new();
     wanted.extend(inputs.iter().map(|n| Expected::real_input(n)));
@@ -147,8 +142,9 @@ fn check(fmu: &Fmu, side: Side, parameters: &[(String, VarType)]) -> Result<()> 
 }
 
 impl ClosedLoopFmus {
-    /// Opens (unzips, `dlopen`s) both FMUs and checks that each offers what the connections,
-    /// the recorded outputs and the run parameters need; every mismatch is reported at once.
+    /// Opens (unzips, `dlopen`s) both FMUs — each FMI 2.0 or FMI 3.0 as its archive says — and
+    /// checks that each offers what the connections, the recorded outputs and the run
+    /// parameters need; every mismatch is reported at once.
     pub fn open(plant: &Path, controller: &Path) -> Result<Self> {
         let open = |path: &Path, what: &str| {
             if !path.is_file() {
@@ -157,7 +153,7 @@ impl ClosedLoopFmus {
                     path.display()
                 );
             }
-            Fmu::open(path).with_context(|| format!("cannot open the {what} FMU"))
+            LoopFmu::open(path).with_context(|| format!("cannot open the {what} FMU"))
         };
         let plant = open(plant, "plant")?;
         let controller = open(controller, "controller")?;
@@ -167,7 +163,7 @@ impl ClosedLoopFmus {
             .map(|(n, t)| (n.to_string(), *t))
             .collect();
         check(&controller, Side::Controller, &controller_parameters)?;
-        let wiring = Wiring::resolve(plant.description(), controller.description())?;
+        let wiring = Wiring::resolve(&plant, &controller)?;
         Ok(ClosedLoopFmus {
             plant,
             controller,
@@ -175,12 +171,18 @@ impl ClosedLoopFmus {
         })
     }
 
-    pub fn plant(&self) -> &Fmu {
+    pub fn plant(&self) -> &LoopFmu {
         &self.plant
     }
 
-    pub fn controller(&self) -> &Fmu {
+    pub fn controller(&self) -> &LoopFmu {
         &self.controller
+    }
+
+    /// The FMI version of the pair, when both FMUs have the same one.
+    pub fn version(&self) -> Option<FmiVersion> {
+        let v = self.plant.version();
+        (v == self.controller.version()).then_some(v)
     }
 
     /// The gains file inside the controller FMU (`resources/gains.toml`), if it has one.
@@ -190,38 +192,30 @@ impl ClosedLoopFmus {
     }
 
     /// Instantiates and initializes both FMUs for one run.
-    pub fn session(&self, spec: &RunSpec) -> Result<Session<'_>> {
+    pub fn session(&self, spec: &RunSpec) -> Result<Session> {
         spec.validate()?;
         check_grid(spec)?;
-        let options = InstanceOptions {
-            // Our FMUs send errors whatever this says; on, they would also trace every call.
-            logging_on: false,
-            ..InstanceOptions::default()
-        };
         let stop = spec.steps() as f64 * spec.step;
-        let mut plant = self.plant.instantiate_with("plant", &options)?;
-        let mut controller = self.controller.instantiate_with("ftc", &options)?;
-        plant.setup_experiment(None, 0.0, Some(stop))?;
-        controller.setup_experiment(None, 0.0, Some(stop))?;
-        let plant_values = spec.plant_parameters()?;
-        set_parameters(&mut plant, &plant_values).context("setting the plant's parameters")?;
-        set_parameters(&mut controller, &spec.controller_parameters())
+        let mut plant = self.plant.instantiate("plant")?;
+        let mut controller = self.controller.instantiate("ftc")?;
+        plant
+            .set_parameters(stop, &spec.plant_parameters()?)
+            .context("setting the plant's parameters")?;
+        controller
+            .set_parameters(stop, &spec.controller_parameters())
             .context("setting the controller's parameters")?;
         for (instance, what) in [(&mut plant, "plant"), (&mut controller, "controller")] {
             instance
-                .enter_initialization_mode()
-                .and_then(|_| instance.exit_initialization_mode())
+                .initialize(stop)
                 .with_context(|| format!("initializing the {what} FMU"))?;
         }
-        let w = &self.wiring;
+        let w = self.wiring.clone();
         Ok(Session {
+            plant_out: vec![0.0; w.plant_outputs.len()],
+            controller_out: vec![0.0; w.controller_outputs.len()],
             wiring: w,
             plant,
             controller,
-            plant_out: vec![0.0; w.plant_outputs.len()],
-            controller_out: vec![0.0; w.controller_outputs.len()],
-            controller_in: vec![0.0; w.to_controller.inputs.len()],
-            plant_in: vec![0.0; w.to_plant.inputs.len()],
             step: spec.step,
             steps: spec.steps(),
             k: 0,
@@ -270,53 +264,19 @@ fn check_grid(spec: &RunSpec) -> Result<()> {
     Ok(())
 }
 
-/// Sets parameters by name, each with the setter of its type.
-fn set_parameters(instance: &mut Instance, values: &[(String, Value)]) -> Result<()> {
-    for (name, value) in values {
-        let description = instance.description();
-        let done = match value {
-            Value::Real(v) => {
-                let vr = description.vr_real(name)?;
-                instance.set_real(&[vr], &[*v])
-            }
-            Value::Integer(v) => {
-                let vr = description.vr_integer(name)?;
-                instance.set_integer(&[vr], &[*v])
-            }
-            Value::Boolean(v) => {
-                let vr = description.vr_boolean(name)?;
-                instance.set_boolean(&[vr], &[*v])
-            }
-            Value::String(v) => {
-                let vr = description.vr_string(name)?;
-                instance
-                    .set_string(&[vr], &[v.as_str()])
-                    .map_err(|e| match e {
-                        fmi2_import::Error::Call(c) => c,
-                        other => panic!("set_string: {other}"),
-                    })
-            }
-        };
-        done.with_context(|| format!("`{name}` = {value}"))?;
-    }
-    Ok(())
-}
-
 /// Two initialized instances and the loop's preallocated arrays.
-pub struct Session<'a> {
-    wiring: &'a Wiring,
-    plant: Instance,
-    controller: Instance,
+pub struct Session {
+    wiring: Wiring,
+    plant: Slave,
+    controller: Slave,
     plant_out: Vec<f64>,
     controller_out: Vec<f64>,
-    controller_in: Vec<f64>,
-    plant_in: Vec<f64>,
     step: f64,
     steps: usize,
     k: usize,
 }
 
-impl Session<'_> {
+impl Session {
     /// Number of communication steps of the run.
     pub fn steps(&self) -> usize {
         self.steps
@@ -339,7 +299,7 @@ impl Session<'_> {
 
     /// Communication step k in the SPEC §9 order, handing the sample at t_k to `sink`.
     /// `Ok(Some(termination))` when the run ends early: a `doStep` failed (a non-finite state
-    /// is `fmi2Fatal`), as `sim::simulate` stops on a non-finite state — the controller's
+    /// is `fmi2Fatal` / `fmi3Fatal`), as `sim::simulate` stops on a non-finite state — the controller's
     /// failure at t_k before the sample, the plant's at t_k + h after it. No allocation (an
     /// FMU's messages are collected only on failure).
     #[inline]
@@ -347,40 +307,28 @@ impl Session<'_> {
         &mut self,
         sink: &mut dyn FnMut(&Sample) -> Result<()>,
     ) -> Result<Option<Termination>> {
-        let w = self.wiring;
+        let w = &mut self.wiring;
         let h = self.step;
         // t_k = k h, as the native loop (SPEC §9): no drift from summing.
         let t = self.k as f64 * h;
         self.k += 1;
-        self.plant.get_real(&w.plant_outputs, &mut self.plant_out)?;
-        for (dst, &src) in self.controller_in.iter_mut().zip(&w.to_controller.source) {
-            *dst = self.plant_out[src];
+        self.plant.read(&w.plant_outputs, &mut self.plant_out)?;
+        self.controller
+            .write(&mut w.to_controller, &self.plant_out)?;
+        if let Err(message) = self.controller.do_step(t, h) {
+            return Ok(Some(Termination::NonFinite { t, message }));
         }
         self.controller
-            .set_real(&w.to_controller.inputs, &self.controller_in)?;
-        if let Err(e) = self.controller.do_step(t, h) {
-            return Ok(Some(Termination::NonFinite {
-                t,
-                message: e.to_string(),
-            }));
-        }
-        self.controller
-            .get_real(&w.controller_outputs, &mut self.controller_out)?;
-        for (dst, &src) in self.plant_in.iter_mut().zip(&w.to_plant.source) {
-            *dst = self.controller_out[src];
-        }
-        self.plant.set_real(&w.to_plant.inputs, &self.plant_in)?;
+            .read(&w.controller_outputs, &mut self.controller_out)?;
+        self.plant.write(&mut w.to_plant, &self.controller_out)?;
         sink(&Sample {
             t,
             reference: paper_reference(t),
             plant: fmu_names::plant_outputs_from_values(&self.plant_out)?,
             controller: fmu_names::controller_outputs_from_values(&self.controller_out)?,
         })?;
-        if let Err(e) = self.plant.do_step(t, h) {
-            return Ok(Some(Termination::NonFinite {
-                t: t + h,
-                message: e.to_string(),
-            }));
+        if let Err(message) = self.plant.do_step(t, h) {
+            return Ok(Some(Termination::NonFinite { t: t + h, message }));
         }
         Ok(None)
     }

@@ -341,7 +341,7 @@ pub struct RunInfo {
 
 /// The master's description, for run records.
 pub const MASTER: &str =
-    "octoftc: FMI 2.0 CS through the C ABI, fixed step, Gauss-Seidel (SPEC §9), t_k = k h";
+    "octoftc: FMI 2.0 / 3.0 CS through the C ABI, fixed step, Gauss-Seidel (SPEC §9), t_k = k h";
 
 #[cfg(test)]
 mod tests {

@@ -14,9 +14,10 @@
 use std::fmt;
 
 use anyhow::{Result, bail};
-use fmi2_import::{Causality, ModelDescription, VarType, VariableKind};
+use fmi2_import::{Causality, VarType};
 use octorotor::names::edit_distance;
 
+use crate::fmus::{LoopFmu, VarInfo};
 use crate::master::ClosedLoopFmus;
 use crate::spec::{RunSpec, Value};
 
@@ -112,10 +113,10 @@ pub fn parse(spec: &str, fmus: &ClosedLoopFmus) -> Result<Param> {
     })
 }
 
-fn settable(v: &fmi2_import::ScalarVariable) -> bool {
+fn settable(v: &VarInfo) -> bool {
     v.causality == Causality::Parameter
         && matches!(
-            v.var_type(),
+            v.var_type,
             VarType::Real | VarType::Integer | VarType::Boolean
         )
 }
@@ -127,17 +128,15 @@ fn candidates(fmus: &ClosedLoopFmus) -> Vec<String> {
         .collect();
     names.extend(
         fmus.plant()
-            .description()
-            .variables
-            .iter()
-            .filter(|v| settable(v))
-            .map(|v| v.name.clone()),
+            .variables()
+            .into_iter()
+            .filter(settable)
+            .map(|v| v.name),
     );
     names.extend(
         fmus.controller()
-            .description()
-            .variables
-            .iter()
+            .variables()
+            .into_iter()
             .filter(|v| settable(v) && !RESERVED.contains(&v.name.as_str()))
             .map(|v| format!("ftc.{}", v.name)),
     );
@@ -182,25 +181,25 @@ fn unknown(name: &str, fmus: &ClosedLoopFmus, why: &str) -> anyhow::Error {
 fn fmu_target(
     name: &str,
     variable_name: &str,
-    description: &ModelDescription,
+    fmu: &LoopFmu,
     model: &str,
     fmus: &ClosedLoopFmus,
 ) -> Result<VarType> {
-    let Ok(v) = description.variable(variable_name) else {
+    let Ok(v) = fmu.variable(variable_name) else {
         return Err(unknown(
             name,
             fmus,
             &format!("the {model} FMU has no such variable"),
         ));
     };
-    if !settable(v) {
+    if !settable(&v) {
         bail!(
             "sweep parameter `{name}` is a {} {} of the {model} FMU; only Real, Integer and Boolean parameters can be swept",
-            v.var_type(),
+            v.var_type,
             v.causality
         );
     }
-    Ok(v.var_type())
+    Ok(v.var_type)
 }
 
 /// What `name` refers to.
@@ -214,19 +213,13 @@ pub fn resolve(name: &str, fmus: &ClosedLoopFmus) -> Result<Target> {
         if RESERVED.contains(&rest) {
             bail!("`{name}` cannot be swept: the run sets it (use --controller / --gains)");
         }
-        let var_type = fmu_target(
-            name,
-            rest,
-            fmus.controller().description(),
-            "controller",
-            fmus,
-        )?;
+        let var_type = fmu_target(name, rest, fmus.controller(), "controller", fmus)?;
         return Ok(Target::Controller {
             name: rest.to_string(),
             var_type,
         });
     }
-    let var_type = fmu_target(name, name, fmus.plant().description(), "plant", fmus)?;
+    let var_type = fmu_target(name, name, fmus.plant(), "plant", fmus)?;
     Ok(Target::Plant {
         name: name.to_string(),
         var_type,
@@ -234,9 +227,9 @@ pub fn resolve(name: &str, fmus: &ClosedLoopFmus) -> Result<Target> {
 }
 
 fn check_range(name: &str, target: &Target, lo: f64, hi: f64, fmus: &ClosedLoopFmus) -> Result<()> {
-    let (variable, description) = match target {
-        Target::Plant { name, .. } => (name.as_str(), fmus.plant().description()),
-        Target::Controller { name, .. } => (name.as_str(), fmus.controller().description()),
+    let (variable, fmu) = match target {
+        Target::Plant { name, .. } => (name.as_str(), fmus.plant()),
+        Target::Controller { name, .. } => (name.as_str(), fmus.controller()),
         Target::FaultScale => {
             if lo < 0.0 {
                 bail!("sweep parameter `fault_scale`: LO {lo} is negative");
@@ -250,12 +243,10 @@ fn check_range(name: &str, target: &Target, lo: f64, hi: f64, fmus: &ClosedLoopF
             return Ok(());
         }
     };
-    let v = description.variable(variable)?;
-    let (min, max) = match &v.kind {
-        VariableKind::Real { min, max, .. } => (*min, *max),
-        VariableKind::Integer { min, max, .. } => (min.map(f64::from), max.map(f64::from)),
-        VariableKind::Boolean { .. } => (Some(0.0), Some(1.0)),
-        _ => (None, None),
+    let v = fmu.variable(variable)?;
+    let (min, max) = match v.var_type {
+        VarType::Boolean => (Some(0.0), Some(1.0)),
+        _ => (v.min, v.max),
     };
     if let Some(min) = min.filter(|&m| lo < m) {
         bail!("sweep parameter `{name}`: LO {lo} is below the FMU's min = {min}");

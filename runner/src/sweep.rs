@@ -323,8 +323,8 @@ impl Sweep {
             step: sim::scenario::STEP,
             success: self.success,
             gains: gains.source.clone(),
-            plant_guid: fmus.plant().description().guid.clone(),
-            controller_guid: fmus.controller().description().guid.clone(),
+            plant_guid: fmus.plant().token().to_owned(),
+            controller_guid: fmus.controller().token().to_owned(),
             header: self.header(),
             shard,
         }

@@ -1,0 +1,211 @@
+//! A loaded FMI 3.0 FMU: unpacked directory, parsed description, loaded binary, function table.
+
+use std::ffi::{CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use fmi2_import::archive::{self, MODEL_DESCRIPTION};
+use libloading::Library;
+use tempfile::TempDir;
+
+use crate::abi::Functions;
+use crate::description::{ModelDescription, ValueReference, VarType};
+use crate::error::Error;
+use crate::instance::{Instance, InstanceOptions};
+
+/// The FMI 3.0 platform tuple of this build (FMI 3.0 §2.5.1.1): the `binaries/` folder loaded.
+pub const PLATFORM: &str = if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
+    "x86_64-linux"
+} else if cfg!(all(target_arch = "aarch64", target_os = "linux")) {
+    "aarch64-linux"
+} else if cfg!(all(target_arch = "x86_64", target_os = "windows")) {
+    "x86_64-windows"
+} else if cfg!(all(target_arch = "x86", target_os = "windows")) {
+    "x86-windows"
+} else if cfg!(all(target_arch = "x86_64", target_os = "macos")) {
+    "x86_64-darwin"
+} else if cfg!(all(target_arch = "aarch64", target_os = "macos")) {
+    "aarch64-darwin"
+} else {
+    "unsupported-platform"
+};
+
+/// `binaries/<tuple>/<model_identifier>.<so|dll|dylib>` for this build.
+pub fn binary_entry(model_identifier: &str) -> String {
+    format!(
+        "binaries/{PLATFORM}/{model_identifier}.{}",
+        archive::LIBRARY_SUFFIX
+    )
+}
+
+/// An opened FMI 3.0 `.fmu`: cheap to clone (an `Arc`), `Send + Sync`. The unpacked directory
+/// and the library live while this or any [`Instance`] made from it does.
+#[derive(Clone)]
+pub struct Fmu {
+    pub(crate) shared: Arc<Shared>,
+}
+
+/// Field order is drop order: the table, the library (dlclose), then the directory.
+pub(crate) struct Shared {
+    pub functions: Functions,
+    _library: Library,
+    pub description: ModelDescription,
+    pub path: PathBuf,
+    pub binary: PathBuf,
+    pub token: CString,
+    pub resource_path: CString,
+    pub live_instances: AtomicUsize,
+    dir: TempDir,
+}
+
+impl Fmu {
+    /// Unpacks, parses and loads an FMI 3.0 Co-Simulation `.fmu`. Each way this fails names
+    /// the file, element, attribute or symbol: [`Error::Open`] (I/O, zip, no
+    /// modelDescription.xml, `dlopen`), [`Error::Description`], [`Error::MissingBinary`],
+    /// [`Error::MissingSymbol`], [`Error::IncompatibleBinary`].
+    pub fn open(path: impl AsRef<Path>) -> Result<Fmu, Error> {
+        let path = path.as_ref();
+        let dir = archive::unpack(path)?;
+        let md_path = dir.path().join(MODEL_DESCRIPTION);
+        let description = ModelDescription::from_file(&md_path).map_err(|e| match e {
+            Error::Description { source, .. } => Error::Description {
+                file: format!("{}/{MODEL_DESCRIPTION}", path.display()),
+                source,
+            },
+            other => other,
+        })?;
+
+        let id = &description.co_simulation.model_identifier;
+        let entry = binary_entry(id);
+        let binary = dir.path().join(&entry);
+        if !binary.is_file() {
+            return Err(Error::MissingBinary {
+                fmu: path.to_owned(),
+                entry,
+                model_identifier: id.clone(),
+                present: platforms_in(dir.path()),
+            });
+        }
+        let library = archive::load(&binary)?;
+        // SAFETY: an FMI 3.0 binary by its modelDescription.xml; the table is dropped before
+        // the library (field order of `Shared`).
+        let functions =
+            unsafe { Functions::resolve(&library) }.map_err(|source| Error::MissingSymbol {
+                path: binary.clone(),
+                source,
+            })?;
+        // SAFETY: fmi3GetVersion returns a static string.
+        let version = unsafe { c_text((functions.get_version)()) };
+        if !version.starts_with("3.") {
+            return Err(Error::IncompatibleBinary {
+                path: binary,
+                version,
+            });
+        }
+
+        let no_nul = |what, s: &str| CString::new(s).map_err(|_| Error::NulInString { what });
+        let token = no_nul("the instantiation token", &description.instantiation_token)?;
+        // FMI 3.0 passes a native path with a trailing separator (not a URI as FMI 2.0 did).
+        let mut resources = dir.path().join("resources").display().to_string();
+        resources.push(std::path::MAIN_SEPARATOR);
+        let resource_path = no_nul("the resource directory", &resources)?;
+
+        Ok(Fmu {
+            shared: Arc::new(Shared {
+                functions,
+                _library: library,
+                description,
+                path: path.to_owned(),
+                binary,
+                token,
+                resource_path,
+                live_instances: AtomicUsize::new(0),
+                dir,
+            }),
+        })
+    }
+
+    /// The parsed `modelDescription.xml`.
+    pub fn description(&self) -> &ModelDescription {
+        &self.shared.description
+    }
+
+    /// The `.fmu` file this was opened from.
+    pub fn path(&self) -> &Path {
+        &self.shared.path
+    }
+
+    /// The temporary directory the archive was unpacked into.
+    pub fn unpacked_dir(&self) -> &Path {
+        self.shared.dir.path()
+    }
+
+    /// The loaded shared library.
+    pub fn binary_path(&self) -> &Path {
+        &self.shared.binary
+    }
+
+    /// `fmi3GetVersion()` of the binary.
+    pub fn version(&self) -> String {
+        // SAFETY: a static string.
+        unsafe { c_text((self.shared.functions.get_version)()) }
+    }
+
+    /// How many instances of this FMU are alive.
+    pub fn live_instances(&self) -> usize {
+        self.shared.live_instances.load(Ordering::Acquire)
+    }
+
+    /// An instance with [`InstanceOptions::default`] and the description's token.
+    pub fn instantiate(&self, name: &str) -> Result<Instance, Error> {
+        Instance::new(self, name, &InstanceOptions::default())
+    }
+
+    /// An instance with the given options.
+    pub fn instantiate_with(
+        &self,
+        name: &str,
+        options: &InstanceOptions,
+    ) -> Result<Instance, Error> {
+        Instance::new(self, name, options)
+    }
+
+    /// Shorthand for [`ModelDescription::vr_typed`].
+    pub fn vr(&self, name: &str, var_type: VarType) -> Result<ValueReference, Error> {
+        self.description().vr_typed(name, var_type)
+    }
+}
+
+impl std::fmt::Debug for Fmu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fmu")
+            .field("path", &self.shared.path)
+            .field("model_name", &self.shared.description.model_name)
+            .field("binary", &self.shared.binary)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The platform tuples under `binaries/`, sorted (for the missing-binary message).
+fn platforms_in(dir: &Path) -> Vec<String> {
+    let mut found: Vec<String> = std::fs::read_dir(dir.join("binaries"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    found.sort();
+    found
+}
+
+/// # Safety
+/// `p` is NULL or a NUL-terminated string.
+pub(crate) unsafe fn c_text(p: *const std::ffi::c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        // SAFETY: forwarded to the caller.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
