@@ -54,10 +54,6 @@ pub const SYSTEM_LIBRARIES: &[&str] = &[
 /// round-off, six orders below the 3–4 significant digits any metric is reported with.
 pub const TOLERANCE: f64 = 1e-9;
 
-/// Whether `octoftc` reads FMI 3.0 archives yet (issue 11's runner part, branch issue-11a).
-/// Until it does, step 4 is skipped and the stage says so in its figures line.
-const OCTOFTC_READS_FMI3: bool = false;
-
 const CONTROLLERS: [&str; 6] = [
     "proposed",
     "proposed-nosmc",
@@ -209,14 +205,6 @@ pub fn run(root: &Path) -> Result<()> {
         tests_started.elapsed().as_secs_f64()
     );
 
-    if !OCTOFTC_READS_FMI3 {
-        println!(
-            "qemu figures: GAP: octoftc does not read FMI 3.0 archives yet, so the aarch64 runner \
-             is not compared with the x86_64 one; stage {:.0} s",
-            started.elapsed().as_secs_f64()
-        );
-        return Ok(());
-    }
     let runs_started = Instant::now();
     let agreement = compare_runs(root, &linux_octoftc, &fmi3_fmus, scratch.path())?;
     println!(
