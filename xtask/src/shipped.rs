@@ -68,8 +68,9 @@ mod tests {
         let e = check_allowed(Path::new("x.so"), &needed, &["libc.so.6"], "every Linux")
             .unwrap_err()
             .to_string();
+        // Only the foreign library is named as imported; the allowed list follows.
         assert!(
-            e.contains("libopenblas.so.0") && !e.contains("[\"libc"),
+            e.contains("imports [\"libopenblas.so.0\"], which not every Linux has"),
             "{e}"
         );
         assert!(
