@@ -165,7 +165,7 @@ mod solution;
 mod solve;
 mod verify;
 
-pub use bisect::{BisectOutcome, BisectStep, Bisection, bisect};
+pub use bisect::{BisectOutcome, BisectStep, Bisection, bisect, bisect_speculative};
 pub use clarabel::solver::SolverStatus;
 pub use error::ModelError;
 pub use expr::{Cell, Expr, Var, VarKind};
@@ -174,6 +174,7 @@ pub use settings::{Settings, SettingsBuilder};
 pub use solution::{
     Certificate, CertificateKind, Check, MarginKind, Optimality, Report, Solution, Status, Timing,
 };
+pub use solve::thread_cpu_time;
 
 #[cfg(test)]
 mod tests {

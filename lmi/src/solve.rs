@@ -131,8 +131,8 @@ impl Model {
     }
 }
 
-/// CPU time consumed by the calling thread so far.
-fn thread_cpu_time() -> std::time::Duration {
+/// CPU time consumed by the calling thread so far (for critical-path measurements).
+pub fn thread_cpu_time() -> std::time::Duration {
     let mut t = libc::timespec {
         tv_sec: 0,
         tv_nsec: 0,

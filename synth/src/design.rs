@@ -183,7 +183,13 @@ pub struct SigmaSearch {
     /// Closest σ₀ below it that did not verify.
     pub not_verified: Option<f64>,
     pub steps: usize,
+    /// Speculative solves the bisection did not need (`lmi::Bisection::discarded`).
+    pub discarded: usize,
     pub used: f64,
+    /// CPU time by which the bisection's second thread outlasted the first
+    /// (`lmi::Bisection::speculative_excess_cpu`, summed over the tries).
+    #[serde(skip)]
+    pub speculative_excess_cpu: std::time::Duration,
 }
 
 /// Everything a design produced.
@@ -200,6 +206,10 @@ pub struct Design {
     pub ftc2: FeedbackResult,
     pub default_observer: ObserverDesign,
     pub settings: Settings,
+    /// CPU time along the design's longest chain of dependent work (the set-up, then the
+    /// longer of design A's bisection — each round counted at its longer thread — and
+    /// observer B, F and K∞): its wall time on otherwise idle cores, whatever the load.
+    pub critical_path_cpu: std::time::Duration,
 }
 
 fn require(problem: &str, sol: &Solution) -> Result<(), DesignError> {
@@ -245,23 +255,53 @@ fn model_err(problem: &str) -> impl Fn(ModelError) -> DesignError + '_ {
     }
 }
 
-/// Solves one observer design at Σ_i = σ₀ ‖E_i‖².
-pub fn solve_observer(
+/// The observer model of one design at Σ_i = σ₀ ‖E_i‖², with Γ and Σ.
+fn observer_problem(
+    sys: &ObserverSystem,
+    gamma_p: f64,
+    sigma0: f64,
+    d: &DesignChoices,
+) -> Result<(lmis::ObserverModel, Vec<f64>, Vec<f64>), ModelError> {
+    let (gamma, sigma) = lmis::adaptation_gains(&sys.e, d.gamma0, sigma0);
+    let exact = sys.design == ObserverDesign::Partitioned;
+    let om = lmis::observer(sys, gamma_p, &sigma, exact, d)?;
+    Ok((om, gamma, sigma))
+}
+
+fn observer_problem_name(sys: &ObserverSystem) -> &'static str {
+    match sys.design {
+        ObserverDesign::Partitioned => OBSERVER_B,
+        ObserverDesign::Augmented => OBSERVER_A,
+    }
+}
+
+/// Builds and solves the observer model of [`observer_problem`].
+fn solve_observer_model(
     sys: &ObserverSystem,
     gamma_p: f64,
     sigma0: f64,
     d: &DesignChoices,
     settings: &Settings,
-) -> Result<(Solution, ObserverResult), DesignError> {
-    let problem = match sys.design {
-        ObserverDesign::Partitioned => OBSERVER_B,
-        ObserverDesign::Augmented => OBSERVER_A,
-    };
-    let (gamma, sigma) = lmis::adaptation_gains(&sys.e, d.gamma0, sigma0);
-    let exact = sys.design == ObserverDesign::Partitioned;
-    let om = lmis::observer(sys, gamma_p, &sigma, exact, d).map_err(model_err(problem))?;
-    let sol = om.model.solve(settings).map_err(model_err(problem))?;
-    let summary = LmiSummary::new(problem, names::OBSERVER, om.model.num_unknowns(), &sol);
+) -> Result<Solution, ModelError> {
+    observer_problem(sys, gamma_p, sigma0, d)?
+        .0
+        .model
+        .solve(settings)
+}
+
+/// The observer gains and certificate of `sol`, a solve of [`observer_problem`] at `sigma0`.
+fn observer_result(
+    sys: &ObserverSystem,
+    gamma_p: f64,
+    sigma0: f64,
+    d: &DesignChoices,
+    sol: &Solution,
+) -> Result<ObserverResult, DesignError> {
+    let problem = observer_problem_name(sys);
+    // The model is rebuilt for its variable handles (the same for the same inputs).
+    let (om, gamma, sigma) =
+        observer_problem(sys, gamma_p, sigma0, d).map_err(model_err(problem))?;
+    let summary = LmiSummary::new(problem, names::OBSERVER, om.model.num_unknowns(), sol);
     let p = sol.value(om.p);
     let y = sol.value(om.y);
     let l = p
@@ -269,7 +309,7 @@ pub fn solve_observer(
         .try_inverse()
         .map(|pi| pi * &y)
         .unwrap_or_else(|| DMatrix::from_element(y.nrows(), y.ncols(), f64::NAN));
-    let result = ObserverResult {
+    Ok(ObserverResult {
         design: sys.design,
         summary,
         r: sol.value(om.r),
@@ -280,34 +320,68 @@ pub fn solve_observer(
         gamma,
         sigma,
         sigma0,
-    };
+    })
+}
+
+/// Solves one observer design at Σ_i = σ₀ ‖E_i‖².
+pub fn solve_observer(
+    sys: &ObserverSystem,
+    gamma_p: f64,
+    sigma0: f64,
+    d: &DesignChoices,
+    settings: &Settings,
+) -> Result<(Solution, ObserverResult), DesignError> {
+    let problem = observer_problem_name(sys);
+    let sol =
+        solve_observer_model(sys, gamma_p, sigma0, d, settings).map_err(model_err(problem))?;
+    let result = observer_result(sys, gamma_p, sigma0, d, &sol)?;
     Ok((sol, result))
 }
 
-/// Design A's Σ: the smallest σ₀ (bisected on log σ₀) at which the LMI verifies, times the factor.
+/// Where design A's σ₀ threshold lies on every airframe measured (0.0503 on SPEC §2's and on
+/// each of the family's tried, `synth/examples/family_bench.rs`: Σ scales with ‖E_i‖², which
+/// takes the airframe out of it). It only steers which point [`augmented_sigma`] solves
+/// speculatively beside the one the bisection needs; the result does not depend on it.
+pub const EXPECTED_SIGMA0_THRESHOLD: f64 = 0.05;
+
+/// Design A's Σ: the smallest σ₀ (bisected on log σ₀) at which the LMI verifies, times the
+/// factor; with the solve of design A at that σ₀ (unchecked: the caller `require`s it).
+///
+/// The bisection runs on two threads ([`lmi::bisect_speculative`]), the second solving the
+/// point the bisection needs next if the current one comes out as
+/// [`EXPECTED_SIGMA0_THRESHOLD`] predicts, and the final solve beside the last probe: the same
+/// points, result and bits as the sequential bisection followed by the final solve.
 pub fn augmented_sigma(
     sys: &ObserverSystem,
     gamma_p: f64,
     d: &DesignChoices,
     settings: &Settings,
-) -> Result<SigmaSearch, DesignError> {
+) -> Result<(SigmaSearch, Solution), DesignError> {
     // Σ − G₁ ≻ 0 needs σ₀ ‖E_i‖² > g₁ min(1, ‖E_i‖²) on every channel
     // (lmis::fault_error_weights): start just above that floor.
     let floor = lmis::channel_scales(&sys.e)
         .into_iter()
         .fold(0.0f64, |f, s| f.max(s.recip().min(1.0)));
     let lo = (d.g1 * floor * 1.01).ln();
+    let expected = EXPECTED_SIGMA0_THRESHOLD.ln();
+    let used = |log_threshold: f64| d.augmented_sigma_factor * log_threshold.exp();
     // The feasible end is σ₀ = 1e3; where Σ = 1e3 ‖E_i‖² is too stiff for the solver to verify
     // (Σ up to 1e5 against B_τ entries below 1 on heavy frames), 1e2 and then 10.
     let mut hi = 1e3f64.ln();
     let mut bisection: Bisection;
+    let (mut discarded, mut excess) = (0, std::time::Duration::ZERO);
     loop {
-        bisection = lmi::bisect(hi, lo, 0.01, |log_s| {
-            let (_, sigma) = lmis::adaptation_gains(&sys.e, d.gamma0, log_s.exp());
-            let om = lmis::observer(sys, gamma_p, &sigma, false, d)?;
-            om.model.solve(settings)
-        })
+        bisection = lmi::bisect_speculative(
+            hi,
+            lo,
+            0.01,
+            |log_s| log_s >= expected,
+            |log_s| solve_observer_model(sys, gamma_p, log_s.exp(), d, settings),
+            |log_threshold| solve_observer_model(sys, gamma_p, used(log_threshold), d, settings),
+        )
         .map_err(model_err(OBSERVER_A))?;
+        discarded += bisection.discarded;
+        excess += bisection.speculative_excess_cpu;
         let retry = bisection.outcome == lmi::BisectOutcome::FeasibleEndNotVerified
             && hi > 10f64.ln() + 1e-9
             && 10f64.ln() > lo;
@@ -316,20 +390,25 @@ pub fn augmented_sigma(
         }
         hi -= 10f64.ln();
     }
-    match (bisection.outcome, bisection.feasible) {
-        (lmi::BisectOutcome::FeasibleEndNotVerified, _) | (_, None) => {
+    match (bisection.outcome, bisection.feasible, bisection.follow_up) {
+        (lmi::BisectOutcome::FeasibleEndNotVerified, _, _) | (_, None, _) | (_, _, None) => {
             Err(DesignError::SigmaSearch {
                 lo: lo.exp(),
                 hi: hi.exp(),
                 outcome: format!("{:?}", bisection.outcome),
             })
         }
-        (_, Some(t)) => Ok(SigmaSearch {
-            threshold: t.exp(),
-            not_verified: bisection.not_verified.map(f64::exp),
-            steps: bisection.steps.len(),
-            used: d.augmented_sigma_factor * t.exp(),
-        }),
+        (_, Some(t), Some(final_solve)) => Ok((
+            SigmaSearch {
+                threshold: t.exp(),
+                not_verified: bisection.not_verified.map(f64::exp),
+                steps: bisection.steps.len(),
+                discarded,
+                used: used(t),
+                speculative_excess_cpu: excess,
+            },
+            final_solve,
+        )),
     }
 }
 
@@ -451,6 +530,7 @@ pub fn design_with(
     sigma: AugmentedSigma,
     settings: &Settings,
 ) -> Result<Design, DesignError> {
+    let cpu_started = lmi::thread_cpu_time();
     params
         .validate()
         .map_err(|e| DesignError::Invalid(e.to_string()))?;
@@ -474,36 +554,48 @@ pub fn design_with(
     // the same bits as a sequential run). Design A's σ bisection is the long pole; the other
     // three share the second thread.
     let ctl = ControlSystem::new(params);
+    let set_up_cpu = lmi::thread_cpu_time().saturating_sub(cpu_started);
     let (augmented_branch, others) = std::thread::scope(|scope| {
         let d_a = d;
         let augmented = scope.spawn(move || -> Result<_, DesignError> {
+            let cpu_started = lmi::thread_cpu_time();
             let sys_a = ObserverSystem::new(ObserverDesign::Augmented, params, a_f);
-            let sigma_search = match sigma {
+            let (sigma_search, sol_a) = match sigma {
                 AugmentedSigma::Bisect => {
                     augmented_sigma(&sys_a, lipschitz.gamma_p, &d_a, settings)?
                 }
-                AugmentedSigma::Fixed(s) => SigmaSearch {
-                    threshold: s / d_a.augmented_sigma_factor,
-                    not_verified: None,
-                    steps: 0,
-                    used: s,
-                },
+                AugmentedSigma::Fixed(s) => (
+                    SigmaSearch {
+                        threshold: s / d_a.augmented_sigma_factor,
+                        not_verified: None,
+                        steps: 0,
+                        discarded: 0,
+                        used: s,
+                        speculative_excess_cpu: std::time::Duration::ZERO,
+                    },
+                    solve_observer_model(&sys_a, lipschitz.gamma_p, s, &d_a, settings)
+                        .map_err(model_err(OBSERVER_A))?,
+                ),
             };
             let mut d_a = d_a;
             d_a.augmented_sigma0_threshold = sigma_search.threshold;
             d_a.augmented_sigma0 = sigma_search.used;
-            let (sol_a, augmented) =
-                solve_observer(&sys_a, lipschitz.gamma_p, sigma_search.used, &d_a, settings)?;
+            let augmented =
+                observer_result(&sys_a, lipschitz.gamma_p, sigma_search.used, &d_a, &sol_a)?;
             require(OBSERVER_A, &sol_a)?;
-            Ok((sigma_search, augmented))
+            let cpu = lmi::thread_cpu_time().saturating_sub(cpu_started)
+                + sigma_search.speculative_excess_cpu;
+            Ok((sigma_search, augmented, cpu))
         });
+        let cpu_started = lmi::thread_cpu_time();
         let others = (|| -> Result<_, DesignError> {
             let sys_b = ObserverSystem::new(ObserverDesign::Partitioned, params, a_f);
             let (sol_b, partitioned) =
                 solve_observer(&sys_b, lipschitz.gamma_p, d.sigma0, &d, settings)?;
             require(OBSERVER_B, &sol_b)?;
             let (form, feedback, ftc2) = state_feedback(&ctl, &lipschitz, &d, settings)?;
-            Ok((partitioned, feedback, ftc2, form))
+            let cpu = lmi::thread_cpu_time().saturating_sub(cpu_started);
+            Ok((partitioned, feedback, ftc2, form, cpu))
         })();
         let augmented = augmented
             .join()
@@ -511,9 +603,9 @@ pub fn design_with(
         (augmented, others)
     });
     // Errors are reported in the order of a sequential design: observer B first.
-    let (partitioned, feedback, ftc2, form) = others?;
+    let (partitioned, feedback, ftc2, form, others_cpu) = others?;
     d.lipschitz_form = form;
-    let (sigma_search, augmented) = augmented_branch?;
+    let (sigma_search, augmented, augmented_cpu) = augmented_branch?;
     d.augmented_sigma0_threshold = sigma_search.threshold;
     d.augmented_sigma0 = sigma_search.used;
     Ok(Design {
@@ -528,6 +620,7 @@ pub fn design_with(
         ftc2,
         default_observer,
         settings: settings.clone(),
+        critical_path_cpu: set_up_cpu + augmented_cpu.max(others_cpu),
     })
 }
 

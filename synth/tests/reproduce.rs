@@ -81,3 +81,39 @@ fn design_on_the_spec_defaults_reproduces_the_committed_gains() {
         }
     }
 }
+
+/// The gains file without its solve times (the only wall-clock figures in it).
+fn without_times(g: &Gains) -> String {
+    g.to_toml_string()
+        .lines()
+        .filter(|l| !l.starts_with("solve_time_s"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn designs_racing_for_the_cores_write_the_same_gains_file() {
+    // Design A's σ₀ bisection runs on two threads with a speculative second solve
+    // (`lmi::bisect_speculative`); two designs at once, each with three threads on the
+    // machine's cores, finish their solves in different orders. The files must not differ.
+    let p = synth::family::Family::default().sample(12, 1);
+    let run = || {
+        design::design(
+            &p,
+            &Envelope::default(),
+            &DesignChoices::default(),
+            10.0,
+            ObserverDesign::Partitioned,
+            &Settings::default(),
+        )
+        .unwrap()
+    };
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(run);
+        let b = s.spawn(run);
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(a.sigma_search.steps > 2, "the bisection ran");
+    let (a, b) = (a.gains(10.0), b.gains(10.0));
+    assert_eq!(without_times(&a), without_times(&b));
+}
