@@ -291,6 +291,7 @@ fn run_design(
             "verification_passed": verification.passed,
             "solver": gains.solver,
             "wall_time_s": elapsed,
+            "critical_path_cpu_s": d.critical_path_cpu.as_secs_f64(),
             "written": verification.passed,
         });
         println!("{}", serde_json::to_string_pretty(&doc)?);
@@ -331,9 +332,11 @@ fn print_design(
         d.lipschitz.samples, d.lipschitz.gamma_p, d.lipschitz.gamma_phi, d.lipschitz.worst_point
     );
     println!(
-        "design A Σ: smallest verified σ₀ = {:.6e} ({} solves), used {} × = {:.6e}",
+        "design A Σ: smallest verified σ₀ = {:.6e} ({} solves, two at a time; {} speculative \
+         solves not needed), used {} × = {:.6e}",
         d.sigma_search.threshold,
         d.sigma_search.steps,
+        d.sigma_search.discarded,
         d.choices.augmented_sigma_factor,
         d.sigma_search.used
     );
@@ -363,10 +366,12 @@ fn print_design(
         println!("{}", fmt_spectrum(s));
     }
     println!(
-        "verification of the gains: {} of {} items passed; designed in {:.2} s",
+        "verification of the gains: {} of {} items passed; designed in {:.2} s (critical path \
+         {:.2} s of CPU: the wall time on idle cores)",
         verification.items.iter().filter(|i| i.passed).count(),
         verification.items.len(),
-        elapsed
+        elapsed,
+        d.critical_path_cpu.as_secs_f64()
     );
 }
 
