@@ -26,7 +26,11 @@ fn jitter(calls: &AtomicUsize) {
 
 fn same(a: &Bisection, b: &Bisection, what: &str) {
     assert_eq!(a.outcome, b.outcome, "{what}: outcome");
-    assert_eq!(a.feasible.map(f64::to_bits), b.feasible.map(f64::to_bits), "{what}");
+    assert_eq!(
+        a.feasible.map(f64::to_bits),
+        b.feasible.map(f64::to_bits),
+        "{what}"
+    );
     assert_eq!(
         a.not_verified.map(f64::to_bits),
         b.not_verified.map(f64::to_bits),

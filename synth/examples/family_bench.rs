@@ -1,7 +1,10 @@
 //! `synth design` at its defaults over seeded airframes of the family (docs/synth.md, "Other
 //! airframes"): success rate, median and max design time.
 //!
-//!     cargo run --release -p synth --example family_bench -- [COUNT] [SEED]
+//!     cargo run --release -p synth --example family_bench -- [COUNT] [SEED] [FIRST]
+//!
+//! (airframes FIRST .. FIRST + COUNT of the seed; FIRST = 0 by default, so that a long run can be
+//! split over processes).
 //!
 //! Each airframe goes through the same path as `synth design`: the design, the gains file, its
 //! validation and `synth verify`'s independent check. One line per airframe, then a summary.
@@ -14,9 +17,6 @@
 
 use std::time::Instant;
 
-use ftc::ObserverDesign;
-use ftc::gains::{DesignChoices, Envelope};
-use lmi::Settings;
 use synth::certify;
 use synth::design;
 use synth::family::Family;
@@ -49,40 +49,34 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let count: u64 = args.next().map_or(100, |a| a.parse().expect("COUNT"));
     let seed: u64 = args.next().map_or(1, |a| a.parse().expect("SEED"));
+    let first: u64 = args.next().map_or(0, |a| a.parse().expect("FIRST"));
     let family = Family::default();
-    let settings = Settings::default();
     let (mut times, mut cpu_times, mut critical, mut failures) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for i in 0..count {
+    for i in first..first + count {
         let p = family.sample(seed, i);
         let (started, cpu_started) = (Instant::now(), cpu_seconds());
-        let outcome = design::design(
-            &p,
-            &Envelope::default(),
-            &DesignChoices::default(),
-            10.0,
-            ObserverDesign::Partitioned,
-            &settings,
-        )
-        .map_err(|e| e.to_string())
-        .and_then(|d| {
-            let verify_started = lmi::thread_cpu_time();
-            let gains = d.gains(10.0);
-            gains.validate().map_err(|e| e.to_string())?;
-            let v = certify::verify(&gains).map_err(|e| e.to_string())?;
-            let failed: Vec<String> = v.failures().map(|f| f.name.clone()).collect();
-            let path = d.critical_path_cpu + lmi::thread_cpu_time().saturating_sub(verify_started);
-            let s = &d.sigma_search;
-            let search = format!(
-                "σ₀ {:.4} ({} solves + {} discarded)",
-                s.threshold, s.steps, s.discarded
-            );
-            if failed.is_empty() {
-                Ok((path.as_secs_f64(), search))
-            } else {
-                Err(format!("verification: {}", failed.join("; ")))
-            }
-        });
+        let outcome = design::design_at_defaults(&p)
+            .map_err(|e| e.to_string())
+            .and_then(|d| {
+                let verify_started = lmi::thread_cpu_time();
+                let gains = d.gains(design::DEFAULT_A_F);
+                gains.validate().map_err(|e| e.to_string())?;
+                let v = certify::verify(&gains).map_err(|e| e.to_string())?;
+                let failed: Vec<String> = v.failures().map(|f| f.name.clone()).collect();
+                let path =
+                    d.critical_path_cpu + lmi::thread_cpu_time().saturating_sub(verify_started);
+                let s = &d.sigma_search;
+                let search = format!(
+                    "σ₀ {:.4} ({} solves + {} discarded)",
+                    s.threshold, s.steps, s.discarded
+                );
+                if failed.is_empty() {
+                    Ok((path.as_secs_f64(), search))
+                } else {
+                    Err(format!("verification: {}", failed.join("; ")))
+                }
+            });
         let t = started.elapsed().as_secs_f64();
         let cpu = cpu_seconds() - cpu_started;
         println!(

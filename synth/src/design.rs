@@ -520,6 +520,22 @@ pub fn design(
     )
 }
 
+/// The filter pole a_f of `synth design`'s default (A_f = a_f I4).
+pub const DEFAULT_A_F: f64 = 10.0;
+
+/// What `synth design --plant FILE` runs at its defaults: SPEC §2's envelope and design choices,
+/// a_f = [`DEFAULT_A_F`], design B for controller code 0, Clarabel's default tolerances.
+pub fn design_at_defaults(params: &PlantParams) -> Result<Design, DesignError> {
+    design(
+        params,
+        &Envelope::default(),
+        &DesignChoices::default(),
+        DEFAULT_A_F,
+        ObserverDesign::Partitioned,
+        &Settings::default(),
+    )
+}
+
 /// [`design`] with a choice of how design A's σ₀ is found.
 pub fn design_with(
     params: &PlantParams,

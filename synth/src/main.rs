@@ -46,7 +46,7 @@ struct Common {
     #[arg(long, value_name = "FILE")]
     plant: Option<PathBuf>,
     /// Filter pole a_f (A_f = a_f I4).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = synth::design::DEFAULT_A_F)]
     a_f: f64,
     /// Clarabel's relative duality-gap tolerance (Clarabel's default 1e-8).
     #[arg(long, value_name = "TOL", default_value_t = 1e-8)]

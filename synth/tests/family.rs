@@ -4,9 +4,7 @@
 //! `actuator_sensor` scenario on that airframe stably. A seeded sample of three airframes (one
 //! per geometry) keeps it quick enough for CI; `examples/family_bench.rs` runs 100.
 
-use ftc::gains::{DesignChoices, Envelope};
-use ftc::{ControllerKind, ObserverDesign};
-use lmi::Settings;
+use ftc::ControllerKind;
 use sim::{Scenario, SimConfig, compute_metrics, simulate};
 use synth::certify;
 use synth::design;
@@ -21,16 +19,9 @@ fn seeded_airframes_of_the_family_design_verify_and_fly_at_the_defaults() {
     let mut geometries = Vec::new();
     for i in 0..3 {
         let p = family.sample(SEED, i);
-        let d = design::design(
-            &p,
-            &Envelope::default(),
-            &DesignChoices::default(),
-            10.0,
-            ObserverDesign::Partitioned,
-            &Settings::default(),
-        )
-        .unwrap_or_else(|e| panic!("airframe {i} ({p:?}): {e}"));
-        let gains = d.gains(10.0);
+        let d =
+            design::design_at_defaults(&p).unwrap_or_else(|e| panic!("airframe {i} ({p:?}): {e}"));
+        let gains = d.gains(design::DEFAULT_A_F);
         gains.validate().unwrap();
         let v = certify::verify(&gains).unwrap();
         let failed: Vec<_> = v.failures().map(|f| f.name.clone()).collect();

@@ -97,23 +97,13 @@ fn designs_racing_for_the_cores_write_the_same_gains_file() {
     // (`lmi::bisect_speculative`); two designs at once, each with three threads on the
     // machine's cores, finish their solves in different orders. The files must not differ.
     let p = synth::family::Family::default().sample(12, 1);
-    let run = || {
-        design::design(
-            &p,
-            &Envelope::default(),
-            &DesignChoices::default(),
-            10.0,
-            ObserverDesign::Partitioned,
-            &Settings::default(),
-        )
-        .unwrap()
-    };
+    let run = || design::design_at_defaults(&p).unwrap();
     let (a, b) = std::thread::scope(|s| {
         let a = s.spawn(run);
         let b = s.spawn(run);
         (a.join().unwrap(), b.join().unwrap())
     });
     assert!(a.sigma_search.steps > 2, "the bisection ran");
-    let (a, b) = (a.gains(10.0), b.gains(10.0));
+    let (a, b) = (a.gains(design::DEFAULT_A_F), b.gains(design::DEFAULT_A_F));
     assert_eq!(without_times(&a), without_times(&b));
 }
