@@ -6,6 +6,9 @@
 #                                                 # (FLAGS: more libFuzzer flags, e.g. -len_control=0)
 #   reliability/campaign.sh replay DIR|FILE  # re-run a corpus or reproducers (no mutation)
 #
+# STD=fmi3 before any of these fuzzes the FMI 3.0 ABI of the same binaries instead (the target
+# call_sequence_fmi3, its own corpus target/reliability/corpus-fmi3 and crash directory).
+#
 # Everything is niced; libFuzzer stops an input above 4 GB RSS or 20 s. The corpus is kept in
 # target/reliability/corpus (gitignored), crashes go to target/reliability/libfuzzer-crashes.
 set -euo pipefail
@@ -13,9 +16,14 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 target=x86_64-unknown-linux-gnu
 asan_dir=$root/target/asan
 so_dir=$asan_dir/$target/release
-fuzzer=$root/reliability/fuzz/target/$target/release/call_sequence
-corpus=$root/target/reliability/corpus
-crashes=$root/target/reliability/libfuzzer-crashes
+case "${STD:-fmi2}" in
+    fmi2) name=call_sequence; suffix= ;;
+    fmi3) name=call_sequence_fmi3; suffix=-fmi3 ;;
+    *) echo "STD must be fmi2 or fmi3, not ${STD}" >&2; exit 2 ;;
+esac
+fuzzer=$root/reliability/fuzz/target/$target/release/$name
+corpus=$root/target/reliability/corpus$suffix
+crashes=$root/target/reliability/libfuzzer-crashes$suffix
 
 # The flags cargo-fuzz gives the fuzz target, for the FMU cdylibs the target dlopens: without
 # them libFuzzer would see no coverage inside the FMUs and ASan would check none of their
@@ -30,7 +38,7 @@ build() {
     # --export-dynamic: the ASan runtime is linked into the fuzzer executable only, and the
     # dlopened FMU binaries resolve __asan_* and __sanitizer_cov_* from it.
     (cd "$root/reliability" && RUSTFLAGS="-Clink-arg=-Wl,--export-dynamic" nice -n 10 \
-        cargo +nightly fuzz build --fuzz-dir fuzz call_sequence)
+        cargo +nightly fuzz build --fuzz-dir fuzz "$name")
 }
 
 run() {

@@ -532,8 +532,10 @@ impl<M: CoSimModel> Instance<M> {
                 self.state = MachineState::StepFailed;
                 self.last_successful_time = self.time;
                 return Err(Fail::Discard(format!(
-                    "{}; the step [{t}, {end}] was not computed, the instance stays at t = {} (state stepFailed)",
-                    e.message, self.time
+                    "{}; the step [{t}, {end}] was not computed, the instance stays at t = {} (state {})",
+                    e.message,
+                    self.time,
+                    self.state_name()
                 )));
             }
             Err(e) => return Err(e.into()),

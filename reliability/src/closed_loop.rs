@@ -8,6 +8,7 @@
 use crate::abi;
 use crate::binaries;
 use crate::fmu::Loaded;
+use crate::fuzz::Std;
 use crate::slave::Slave;
 use sha2::{Digest, Sha256};
 use sim::Scenario;
@@ -66,7 +67,28 @@ impl<'a> Loop<'a> {
         plant_extra: &[(&str, f64)],
         controller: i32,
     ) -> Result<Self, String> {
-        let mut p = Slave::new(plant, &format!("{name}-plant"), None)?;
+        Self::new_in(
+            plant,
+            ftc,
+            name,
+            scenario,
+            plant_extra,
+            controller,
+            Std::Fmi2,
+        )
+    }
+
+    /// As [`Loop::new`], both instances driven through the `std` ABI.
+    pub fn new_in(
+        plant: &'a Loaded,
+        ftc: &'a Loaded,
+        name: &str,
+        scenario: Scenario,
+        plant_extra: &[(&str, f64)],
+        controller: i32,
+        std: Std,
+    ) -> Result<Self, String> {
+        let mut p = Slave::new_in(plant, &format!("{name}-plant"), None, std)?;
         let params = scenario.plant_parameters();
         let reals: Vec<(&str, f64)> = params
             .iter()
@@ -85,7 +107,7 @@ impl<'a> Loop<'a> {
             .collect();
         p.initialize(0.0, &reals, &integers)?;
         let uri = ftc_resource_uri();
-        let mut c = Slave::new(ftc, &format!("{name}-ftc"), Some(&uri))?;
+        let mut c = Slave::new_in(ftc, &format!("{name}-ftc"), Some(&uri), std)?;
         c.initialize(0.0, &[], &[("controller", controller)])?;
         let plant_out_vrs = vrs(plant, &names(&PLANT_OUTPUTS));
         let ftc_out_vrs = vrs(ftc, &names(&CONTROLLER_OUTPUTS));

@@ -1,6 +1,7 @@
 //! One loaded FMU binary and what a master knows of it: the modelDescription.xml (read out of
 //! the binary with `fmi2rs_get_text`, parsed with our importer's parser), its GUID, and the
-//! value references grouped by type.
+//! value references grouped by type; and its FMI 3.0 face: the function table of
+//! `fmi_abi::fmi3` resolved from the same binary, and the FMI 3.0 variables.
 
 use crate::abi::Api;
 use crate::binaries::{self, Which};
@@ -21,10 +22,58 @@ pub struct Var {
     pub start: Option<f64>,
 }
 
+/// An FMI 3.0 variable as docs/fmi.md ("FMI 3.0") defines it from the FMI 2.0 ones: the
+/// block `base[1]`…`base[n]` is the array `base` (value reference = its first element's),
+/// any other variable is a scalar of the same value reference.
+#[derive(Clone, Debug)]
+pub struct Var3 {
+    pub name: String,
+    pub vr: u32,
+    pub ty: VarType,
+    /// The FMI 2.0 value references of its elements, in order (one for a scalar).
+    pub elements: Vec<u32>,
+}
+
+/// Group the FMI 2.0 variables (sorted by value reference) into the FMI 3.0 ones.
+pub fn group_fmi3(vars: &[Var]) -> Vec<Var3> {
+    let mut out: Vec<Var3> = Vec::new();
+    for v in vars {
+        let base = v
+            .name
+            .strip_suffix(']')
+            .and_then(|n| n.rsplit_once('['))
+            .map(|(b, _)| b);
+        match (base, out.last_mut()) {
+            (Some(b), Some(last))
+                if last.name == b
+                    && last.ty == v.ty
+                    && last.elements.last().is_some_and(|p| p + 1 == v.vr) =>
+            {
+                last.elements.push(v.vr)
+            }
+            _ => out.push(Var3 {
+                name: base.unwrap_or(&v.name).to_string(),
+                vr: v.vr,
+                ty: v.ty,
+                elements: vec![v.vr],
+            }),
+        }
+    }
+    out
+}
+
 /// A loaded FMU binary.
 pub struct Loaded {
     pub which: Which,
     pub api: Api,
+    /// The FMI 3.0 functions of the same binary.
+    pub api3: fmi_abi::fmi3::Functions,
+    /// The FMI 3.0 variables, in value-reference order.
+    pub vars3: Vec<Var3>,
+    /// Their value references by type: Real (Float64), Integer (Int32), Boolean, String.
+    pub refs3: [Vec<u32>; 4],
+    /// The FMI 2.0 references of array elements after the first: not FMI 3.0 references.
+    pub inner3: Vec<u32>,
     pub guid: String,
     /// The 16 GUID bytes the FMUstate header carries (docs/fmi.md, FMUstate byte format).
     pub guid16: [u8; 16],
@@ -39,6 +88,8 @@ pub struct Loaded {
     /// Real inputs, in vr order (the plant's `Omega[1..8]`, the controller's `y`, `ref`).
     pub real_inputs: Vec<u32>,
     pub max_vr: u32,
+    /// Keeps the FMI 3.0 function pointers valid (a second handle on the same library).
+    _lib3: libloading::Library,
 }
 
 /// Parse `{8-4-4-4-12}` into its 16 bytes.
@@ -59,6 +110,11 @@ impl Loaded {
     pub fn load(which: Which) -> Result<Loaded, String> {
         let path = binaries::binary(which)?;
         let api = Api::load(&path)?;
+        // SAFETY: as in `Api::load`; the symbols have the FMI 3.0 signatures of the table.
+        let lib3 = unsafe { libloading::Library::new(&path) }
+            .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
+        let api3 = unsafe { fmi_abi::fmi3::Functions::resolve(&lib3) }
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         let xml = api.text(fmi2::ffi::text_kind::MODEL_DESCRIPTION)?;
         let md = ModelDescription::parse(&xml).map_err(|e| e.to_string())?;
         let guid = md.guid.clone();
@@ -105,6 +161,7 @@ impl Loaded {
             .filter(|v| v.ty == VarType::Real && v.causality == Causality::Input)
             .map(|v| v.vr)
             .collect();
+        let vars3 = group_fmi3(&vars);
         Ok(Loaded {
             which,
             reals: of(VarType::Real),
@@ -114,7 +171,21 @@ impl Loaded {
             real_parameters,
             real_inputs,
             max_vr: vars.iter().map(|v| v.vr).max().unwrap_or(0),
+            refs3: [
+                VarType::Real,
+                VarType::Integer,
+                VarType::Boolean,
+                VarType::String,
+            ]
+            .map(|t| vars3.iter().filter(|v| v.ty == t).map(|v| v.vr).collect()),
+            inner3: vars3
+                .iter()
+                .flat_map(|v| v.elements.iter().skip(1).copied())
+                .collect(),
+            vars3,
             vars,
+            api3,
+            _lib3: lib3,
             api,
             guid,
             guid16,
@@ -127,6 +198,22 @@ impl Loaded {
             .binary_search_by_key(&vr, |v| v.vr)
             .ok()
             .map(|i| &self.vars[i])
+    }
+
+    /// The FMI 3.0 variable whose value reference is `vr` (not an element's).
+    pub fn var3(&self, vr: u32) -> Option<&Var3> {
+        self.vars3
+            .binary_search_by_key(&vr, |v| v.vr)
+            .ok()
+            .map(|i| &self.vars3[i])
+    }
+
+    /// The FMI 3.0 variable holding the element of FMI 2.0 value reference `vr`, and the
+    /// element's index in it.
+    pub fn array_of(&self, vr: u32) -> Option<(&Var3, usize)> {
+        let i = self.vars3.partition_point(|v| v.vr <= vr).checked_sub(1)?;
+        let v = &self.vars3[i];
+        v.elements.iter().position(|e| *e == vr).map(|k| (v, k))
     }
 
     pub fn vr(&self, name: &str) -> u32 {

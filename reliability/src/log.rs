@@ -105,3 +105,33 @@ pub fn callbacks(sink: *const Sink, with_logger: bool) -> fmi2CallbackFunctions 
         componentEnvironment: sink as *mut c_void,
     }
 }
+
+/// The harness's `fmi3LogMessageCallback` (not variadic in FMI 3.0, so plain Rust): files the
+/// message into the [`Sink`] given as `instanceEnvironment`. FMI 3.0 passes neither the
+/// instance name nor a format string, so [`Entry::instance`] is empty and
+/// [`Entry::format`] `None`.
+///
+/// # Safety
+/// `env` is NULL or a [`Sink`] alive for the call; the strings are NULL or valid.
+pub unsafe extern "C" fn fmi3_log_message(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let s = |p: *const c_char| {
+        (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
+    };
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: per the contract.
+    let sink = unsafe { &*(env as *const Sink) };
+    sink.entries.borrow_mut().push(Entry {
+        instance: String::new(),
+        status,
+        category: s(category).unwrap_or_default(),
+        format: None,
+        message: s(message).unwrap_or_default(),
+    });
+}

@@ -20,6 +20,7 @@ fn bad_arguments_exit_with_status_2_and_name_the_argument() {
         (&["--max-len", "0"][..], "--max-len"),
         (&["--replay", "/nonexistent/reproducer.bin"][..], "--replay"),
         (&["--bogus"][..], "--bogus"),
+        (&["--std", "fmi4"][..], "--std"),
     ] {
         let out = campaign(args);
         let stderr = String::from_utf8_lossy(&out.stderr);
@@ -31,7 +32,20 @@ fn bad_arguments_exit_with_status_2_and_name_the_argument() {
 
 /// The figures of a run without its wall time.
 fn figures(seed: &str) -> String {
-    let out = campaign(&["--seed", seed, "--programs", "300", "--seconds", "100"]);
+    figures_in("fmi2", seed)
+}
+
+fn figures_in(std: &str, seed: &str) -> String {
+    let out = campaign(&[
+        "--std",
+        std,
+        "--seed",
+        seed,
+        "--programs",
+        "300",
+        "--seconds",
+        "100",
+    ]);
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(out.status.success(), "{stdout}");
     let line = stdout
@@ -51,4 +65,18 @@ fn a_seed_and_a_program_count_determine_the_run() {
     let a = figures("7");
     assert_eq!(a, figures("7"));
     assert_ne!(a, figures("8"), "another seed runs other programs");
+}
+
+#[test]
+fn an_fmi3_run_is_determined_by_its_seed_and_reported_as_fmi3() {
+    let a = figures_in("fmi3", "7");
+    assert!(a.starts_with("fuzz figures: FMI 3.0: 300 programs"), "{a}");
+    assert_eq!(a, figures_in("fmi3", "7"));
+    assert_ne!(
+        a,
+        figures_in("fmi3", "8"),
+        "another seed runs other programs"
+    );
+    // The same bytes through the other ABI are other calls.
+    assert_ne!(a.replace("FMI 3.0: ", ""), figures("7"));
 }

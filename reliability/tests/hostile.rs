@@ -7,11 +7,16 @@
 //! `Omega_cmd` the controller returns is finite and in [0, Omega_max]. Each case also asserts
 //! the physical outcome it should have, and prints one `HOSTILE |` row with what was measured
 //! (the table in docs/reliability.md: `cargo test -p reliability --test hostile -- --nocapture`).
+//!
+//! Every case runs through both C ABIs of the binaries, FMI 2.0 and FMI 3.0 (`Slave::new_in`),
+//! and the FMI 3.0 run must measure exactly what the FMI 2.0 run does: the same statuses at the
+//! same steps and the same outputs, bit for bit.
 
 use reliability::abi;
 use reliability::binaries::Which;
 use reliability::closed_loop::{self, Loop};
 use reliability::fmu::Loaded;
+use reliability::fuzz::Std;
 use reliability::slave::Slave;
 use sim::Scenario;
 use sim::fmu_names::{PLANT_OUTPUTS, names};
@@ -50,6 +55,19 @@ enum End {
 }
 
 impl End {
+    /// The same end with the FMI 3.0 function names of its reason as FMI 2.0's (the one
+    /// thing an FMI 3.0 run may say differently).
+    fn in_fmi2_words(&self) -> End {
+        match self {
+            End::Completed => End::Completed,
+            End::Stopped { status, t, reason } => End::Stopped {
+                status: *status,
+                t: *t,
+                reason: reason.replace("fmi3", "fmi2"),
+            },
+        }
+    }
+
     fn describe(&self, steps: usize) -> String {
         match self {
             End::Completed => format!("{steps} steps fmi2OK"),
@@ -102,6 +120,7 @@ fn stopped(s: &mut Slave, out_vrs: &[u32], status: i32) -> End {
 }
 
 /// What a plant run measured.
+#[derive(Debug, PartialEq)]
 struct PlantRun {
     end: End,
     steps: usize,
@@ -118,8 +137,16 @@ struct PlantRun {
 /// The plant alone with `params`, its rotor commands held at `omega` for `seconds`; every
 /// output after every fmi2OK step must be finite.
 fn hold_plant(params: &[(&str, f64)], omega: [f64; 8], seconds: f64) -> PlantRun {
+    let fmi2 = hold_plant_in(Std::Fmi2, params, omega, seconds);
+    let mut fmi3 = hold_plant_in(Std::Fmi3, params, omega, seconds);
+    fmi3.end = fmi3.end.in_fmi2_words();
+    assert_eq!(fmi3, fmi2, "the FMI 3.0 run differs from the FMI 2.0 run");
+    fmi2
+}
+
+fn hold_plant_in(std: Std, params: &[(&str, f64)], omega: [f64; 8], seconds: f64) -> PlantRun {
     let fmu = loaded(Which::Plant);
-    let mut s = Slave::new(&fmu, "hostile-plant", None).unwrap();
+    let mut s = Slave::new_in(&fmu, "hostile-plant", None, std).unwrap();
     s.initialize(0.0, params, &[]).unwrap();
     let omega_vrs = closed_loop::vrs(&fmu, &names(&[("Omega", 8)]));
     let out_names = names(&PLANT_OUTPUTS);
@@ -274,8 +301,14 @@ fn an_initial_attitude_past_90_degrees_keeps_integrating() {
 
 #[test]
 fn non_finite_and_negative_rotor_commands_are_refused_at_the_setter() {
+    for std in Std::BOTH {
+        rotor_commands_refused(std);
+    }
+}
+
+fn rotor_commands_refused(std: Std) {
     let fmu = loaded(Which::Plant);
-    let mut s = Slave::new(&fmu, "hostile-omega", None).unwrap();
+    let mut s = Slave::new_in(&fmu, "hostile-omega", None, std).unwrap();
     s.initialize(0.0, &[], &[]).unwrap();
     let vr = fmu.vr("Omega[1]");
     let before = s.real("Omega[1]");
@@ -286,9 +319,12 @@ fn non_finite_and_negative_rotor_commands_are_refused_at_the_setter() {
     }
     assert_eq!(s.step(H), abi::OK, "the instance stays usable");
     row(
-        "plant: Omega[1] = NaN, ±inf, -1, -f64::MAX",
         &format!(
-            "fmi2Error at the setter naming Omega[1] (\"{}\"), value unchanged, next step fmi2OK",
+            "plant ({}): Omega[1] = NaN, ±inf, -1, -f64::MAX",
+            std.name()
+        ),
+        &format!(
+            "Error at the setter naming Omega[1] (\"{}\"), value unchanged, next step OK",
             reason(&s)
         ),
     );
@@ -297,9 +333,30 @@ fn non_finite_and_negative_rotor_commands_are_refused_at_the_setter() {
 /// The closed loop with `scenario`'s faults for `seconds`: every plant output finite, every
 /// command in [0, Omega_max]; returns how it ended, the largest tilt and the final altitude.
 fn closed_loop_case(scenario: Scenario, controller: i32, seconds: f64) -> (String, f64, f64) {
+    let fmi2 = closed_loop_case_in(Std::Fmi2, scenario, controller, seconds);
+    let fmi3 = closed_loop_case_in(Std::Fmi3, scenario, controller, seconds);
+    assert_eq!(
+        (
+            &fmi3.0.replace("fmi3", "fmi2"),
+            fmi3.1.to_bits(),
+            fmi3.2.to_bits(),
+            fmi3.3
+        ),
+        (&fmi2.0, fmi2.1.to_bits(), fmi2.2.to_bits(), fmi2.3),
+        "the FMI 3.0 loop differs from the FMI 2.0 loop (every step's outputs are in the digest)"
+    );
+    (fmi2.0, fmi2.1, fmi2.2)
+}
+
+fn closed_loop_case_in(
+    std: Std,
+    scenario: Scenario,
+    controller: i32,
+    seconds: f64,
+) -> (String, f64, f64, [u8; 32]) {
     let plant = loaded(Which::Plant);
     let ftc = loaded(Which::Ftc);
-    let mut l = Loop::new(&plant, &ftc, "hostile-loop", scenario, &[], controller).unwrap();
+    let mut l = Loop::new_in(&plant, &ftc, "hostile-loop", scenario, &[], controller, std).unwrap();
     let n = (seconds / l.h).round() as u64;
     let mut max_tilt = 0.0_f64;
     let mut end = format!("{n} steps fmi2OK");
@@ -333,7 +390,7 @@ fn closed_loop_case(scenario: Scenario, controller: i32, seconds: f64) -> (Strin
         }
         max_tilt = max_tilt.max(l.x_true()[3].abs()).max(l.x_true()[4].abs());
     }
-    (end, max_tilt, l.x_true()[2])
+    (end, max_tilt, l.x_true()[2], l.digest())
 }
 
 #[test]
@@ -356,9 +413,30 @@ fn a_dead_rotor_pair_adjacent_or_opposite_keeps_every_command_in_range() {
 
 /// The controller with the measurements held at `y` for `seconds`.
 fn hold_controller(controller: i32, y: [f64; 12], seconds: f64) -> (End, usize, (f64, f64)) {
+    let fmi2 = hold_controller_in(Std::Fmi2, controller, y, seconds);
+    let fmi3 = hold_controller_in(Std::Fmi3, controller, y, seconds);
+    assert_eq!(
+        fmi3.0.in_fmi2_words(),
+        fmi2.0,
+        "controller {controller}, y = {y:?}: FMI 3.0 vs FMI 2.0"
+    );
+    assert_eq!(fmi3.1, fmi2.1);
+    assert_eq!(
+        (fmi3.2.0.to_bits(), fmi3.2.1.to_bits()),
+        (fmi2.2.0.to_bits(), fmi2.2.1.to_bits())
+    );
+    fmi2
+}
+
+fn hold_controller_in(
+    std: Std,
+    controller: i32,
+    y: [f64; 12],
+    seconds: f64,
+) -> (End, usize, (f64, f64)) {
     let fmu = loaded(Which::Ftc);
     let uri = closed_loop::ftc_resource_uri();
-    let mut s = Slave::new(&fmu, "hostile-ftc", Some(&uri)).unwrap();
+    let mut s = Slave::new_in(&fmu, "hostile-ftc", Some(&uri), std).unwrap();
     s.initialize(0.0, &[], &[("controller", controller)])
         .unwrap();
     let y_vrs = closed_loop::vrs(&fmu, &names(&[("y", 12)]));
@@ -424,9 +502,15 @@ fn hostile_measurements_never_make_the_controller_command_out_of_range() {
 
 #[test]
 fn non_finite_measurements_are_refused_at_the_setter() {
+    for std in Std::BOTH {
+        measurements_refused(std);
+    }
+}
+
+fn measurements_refused(std: Std) {
     let fmu = loaded(Which::Ftc);
     let uri = closed_loop::ftc_resource_uri();
-    let mut s = Slave::new(&fmu, "hostile-nan", Some(&uri)).unwrap();
+    let mut s = Slave::new_in(&fmu, "hostile-nan", Some(&uri), std).unwrap();
     s.initialize(0.0, &[], &[]).unwrap();
     assert_eq!(s.step(H), abi::OK);
     for name in ["y[1]", "y[4]", "y[12]", "ref[3]"] {
@@ -444,9 +528,12 @@ fn non_finite_measurements_are_refused_at_the_setter() {
         .collect();
     assert!(cmd.iter().all(|w| (0.0..=OMEGA_MAX).contains(w)), "{cmd:?}");
     row(
-        "controller: y[1], y[4], y[12], ref[3] = ±NaN, ±inf",
         &format!(
-            "fmi2Error at the setter naming the variable (\"{}\"), value unchanged, next step fmi2OK",
+            "controller ({}): y[1], y[4], y[12], ref[3] = ±NaN, ±inf",
+            std.name()
+        ),
+        &format!(
+            "Error at the setter naming the variable (\"{}\"), value unchanged, next step OK",
             reason(&s)
         ),
     );

@@ -27,6 +27,10 @@ pub const DEBIAN_PACKAGES: &[&str] = &[
 const FUZZ_SMOKE_SEED: &str = "20261214";
 const FUZZ_SMOKE_PROGRAMS: &str = "30000";
 const FUZZ_SMOKE_CAP_SECONDS: &str = "110";
+/// The same through the FMI 3.0 ABI of the same binaries (issue 11): fewer programs, as an FMI
+/// 3.0 program costs more (arrays, every op through the array layout); about 30 s too.
+const FUZZ3_SMOKE_SEED: &str = "20261218";
+const FUZZ3_SMOKE_PROGRAMS: &str = "10000";
 
 struct Stage {
     name: &'static str,
@@ -141,6 +145,28 @@ pub fn run(root: &Path) -> Result<()> {
             FUZZ_SMOKE_SEED,
             "--programs",
             FUZZ_SMOKE_PROGRAMS,
+            "--seconds",
+            FUZZ_SMOKE_CAP_SECONDS,
+        ]),
+        is_fuzz_figure,
+    )?;
+    // The FMI 3.0 smoke run (docs/reliability.md, "FMI 3.0"): the FMI 3.0 oracle and ABI.
+    stage(
+        "fuzz smoke (FMI 3.0)",
+        Command::new(&cargo).args([
+            "run",
+            "--quiet",
+            "-p",
+            "reliability",
+            "--bin",
+            "fuzz-campaign",
+            "--",
+            "--std",
+            "fmi3",
+            "--seed",
+            FUZZ3_SMOKE_SEED,
+            "--programs",
+            FUZZ3_SMOKE_PROGRAMS,
             "--seconds",
             FUZZ_SMOKE_CAP_SECONDS,
         ]),

@@ -7,10 +7,14 @@
 //! ```text
 //! cargo run --release -p reliability --bin fuzz-campaign -- --seconds 600 --seed 1
 //! cargo run --release -p reliability --bin fuzz-campaign -- --replay target/reliability/crashes/xxx.bin
+//! cargo run --release -p reliability --bin fuzz-campaign -- --std fmi3 --seconds 600 --seed 1
 //! ```
+//!
+//! `--std` picks the ABI the programs drive: `fmi2` (the default), `fmi3`, or `both` (every
+//! generated program run through each, with figures per standard).
 
-use clap::Parser;
-use reliability::fuzz::{self, Options, Stats};
+use clap::{Parser, ValueEnum};
+use reliability::fuzz::{self, Options, Stats, Std};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -41,6 +45,36 @@ struct Args {
     /// Decode, print and re-run reproducers instead of generating programs.
     #[arg(long, value_name = "FILE")]
     replay: Vec<PathBuf>,
+    /// The C ABI the programs drive (both FMU binaries export both).
+    #[arg(long, value_enum, default_value_t = Which::Fmi2)]
+    std: Which,
+}
+
+/// `--std`.
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum Which {
+    Fmi2,
+    Fmi3,
+    Both,
+}
+
+impl Which {
+    fn stds(self) -> &'static [Std] {
+        match self {
+            Which::Fmi2 => &[Std::Fmi2],
+            Which::Fmi3 => &[Std::Fmi3],
+            Which::Both => &Std::BOTH,
+        }
+    }
+}
+
+/// The tag of a reproducer's file name and of the figures lines (none for FMI 2.0, whose
+/// lines and files keep the names they had before FMI 3.0).
+fn tag(std: Std) -> &'static str {
+    match std {
+        Std::Fmi2 => "",
+        Std::Fmi3 => "-fmi3",
+    }
 }
 
 fn positive_seconds(s: &str) -> Result<f64, String> {
@@ -73,8 +107,9 @@ fn message(p: &(dyn std::any::Any + Send)) -> String {
 
 fn main() {
     let a = Args::parse();
-    let options = Options {
+    let options = |std: Std| Options {
         cross_fmu: !a.no_cross,
+        std,
         ..Options::default()
     };
     // A missing or unloadable binary is a setup error, said once, not a panic per program.
@@ -94,13 +129,16 @@ fn main() {
                 eprintln!("error: --replay {}: {e}", f.display());
                 std::process::exit(2)
             });
-            let ops = fuzz::decode(&data, &options);
-            for (k, op) in ops.iter().enumerate() {
-                println!("{k:4} {op:?}");
-            }
-            match catch_unwind(AssertUnwindSafe(|| fuzz::run_bytes(&data, &options))) {
-                Ok(_) => println!("{}: no violation", f.display()),
-                Err(p) => println!("{}: {}", f.display(), message(p.as_ref())),
+            for &std in a.std.stds() {
+                let ops = fuzz::decode(&data, &options(std));
+                println!("{} ({}):", f.display(), std.name());
+                for (k, op) in ops.iter().enumerate() {
+                    println!("{k:4} {op:?}");
+                }
+                match catch_unwind(AssertUnwindSafe(|| fuzz::run_bytes(&data, &options(std)))) {
+                    Ok(_) => println!("{} ({}): no violation", f.display(), std.name()),
+                    Err(p) => println!("{} ({}): {}", f.display(), std.name(), message(p.as_ref())),
+                }
             }
         }
         return;
@@ -113,8 +151,9 @@ fn main() {
         std::process::exit(2);
     }
     let mut rng = Rng(a.seed);
-    let mut total = Stats::default();
-    let mut violations: Vec<String> = Vec::new();
+    let stds = a.std.stds();
+    let mut totals: Vec<Stats> = vec![Stats::default(); stds.len()];
+    let mut violations: Vec<Vec<String>> = vec![Vec::new(); stds.len()];
     let started = Instant::now();
     let budget = Duration::from_secs_f64(a.seconds);
     let mut last_report = Instant::now();
@@ -123,27 +162,31 @@ fn main() {
         n += 1;
         let len = (rng.next() % (a.max_len + 1)) as usize;
         let data: Vec<u8> = (0..len).map(|_| rng.next() as u8).collect();
-        match catch_unwind(AssertUnwindSafe(|| fuzz::run_bytes(&data, &options))) {
-            Ok(stats) => total.merge(&stats),
-            Err(p) => {
-                let m = message(p.as_ref());
-                let file = out.join(format!("seed{}-program{n}.bin", a.seed));
-                std::fs::write(&file, &data).expect("write the reproducer");
-                eprintln!("VIOLATION ({}): {m}", file.display());
-                violations.push(m);
-                total.programs += 1;
+        for (k, &std) in stds.iter().enumerate() {
+            let (total, violations) = (&mut totals[k], &mut violations[k]);
+            match catch_unwind(AssertUnwindSafe(|| fuzz::run_bytes(&data, &options(std)))) {
+                Ok(stats) => total.merge(&stats),
+                Err(p) => {
+                    let m = message(p.as_ref());
+                    let file = out.join(format!("seed{}-program{n}{}.bin", a.seed, tag(std)));
+                    std::fs::write(&file, &data).expect("write the reproducer");
+                    eprintln!("VIOLATION ({}, {}): {m}", std.name(), file.display());
+                    violations.push(m);
+                    total.programs += 1;
+                }
             }
-        }
-        if last_report.elapsed() > Duration::from_secs(30) {
-            last_report = Instant::now();
-            eprintln!(
-                "{:.0} s: {} programs, {} calls, {} distinct sequences, {} violations",
-                started.elapsed().as_secs_f64(),
-                total.programs,
-                total.calls,
-                total.sequences.len(),
-                violations.len()
-            );
+            if last_report.elapsed() > Duration::from_secs(30) {
+                last_report = Instant::now();
+                eprintln!(
+                    "{:.0} s, {}: {} programs, {} calls, {} distinct sequences, {} violations",
+                    started.elapsed().as_secs_f64(),
+                    std.name(),
+                    total.programs,
+                    total.calls,
+                    total.sequences.len(),
+                    violations.len()
+                );
+            }
         }
     }
     let secs = started.elapsed().as_secs_f64();
@@ -153,6 +196,26 @@ fn main() {
             "the time cap of {} s stopped the run after {n} of {} programs",
             a.seconds, a.programs
         );
+    }
+    for (k, &std) in stds.iter().enumerate() {
+        report(std, &totals[k], &violations[k], secs);
+    }
+    if violations.iter().any(|v| !v.is_empty()) {
+        std::process::exit(1);
+    }
+}
+
+/// The figures of one standard's programs.
+fn report(std: Std, total: &Stats, violations: &[String], secs: f64) {
+    let (label, functions) = match std {
+        Std::Fmi2 => (String::new(), reliability::fuzz::oracle::F::COUNT),
+        Std::Fmi3 => (
+            format!("{}: ", std.name()),
+            reliability::fuzz::oracle::F::COUNT3,
+        ),
+    };
+    if std == Std::Fmi3 {
+        println!("{}:", std.name());
     }
     println!("programs (executions): {}", total.programs);
     println!(
@@ -164,7 +227,7 @@ fn main() {
     println!(
         "(FMU, function, state) triples exercised: {} of {}",
         total.state_function_pairs(),
-        2 * 7 * 34
+        2 * 7 * functions
     );
     println!(
         "(FMU, function, state, status) outcomes seen: {}",
@@ -184,22 +247,19 @@ fn main() {
     println!("violations: {}", violations.len());
     // One line with the figures, for `cargo xtask test`'s summary.
     println!(
-        "fuzz figures: {} programs, {} calls, {} distinct call sequences, {} violations in {secs:.1} s",
+        "fuzz figures: {label}{} programs, {} calls, {} distinct call sequences, {} violations in {secs:.1} s",
         total.programs,
         total.calls,
         total.sequences.len(),
         violations.len()
     );
     let mut kinds: std::collections::BTreeMap<String, usize> = Default::default();
-    for v in &violations {
+    for v in violations {
         let key: String = v.split(": ").skip(1).collect::<Vec<_>>().join(": ");
         let key: String = key.chars().take(160).collect();
         *kinds.entry(key).or_default() += 1;
     }
     for (k, c) in kinds {
         println!("  {c} × {k}");
-    }
-    if !violations.is_empty() {
-        std::process::exit(1);
     }
 }

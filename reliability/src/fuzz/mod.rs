@@ -1,18 +1,19 @@
 //! The call-sequence fuzzer: programs of FMI calls ([`ops`]) decoded from bytes, run against
 //! both FMU binaries by [`world::World`], which checks the documented behaviour
-//! ([`oracle`]) after every call.
+//! ([`oracle`]) after every call — through their FMI 2.0 or their FMI 3.0 ABI
+//! ([`Options::std`]).
 
 pub mod ops;
 pub mod oracle;
 pub mod world;
 
-pub use ops::{Options, decode};
+pub use ops::{Options, Std, decode};
 pub use world::{Harness, Stats, World};
 
 /// Decode and run one program; panics on the first invariant violation.
 pub fn run_bytes(data: &[u8], options: &Options) -> Stats {
     let ops = decode(data, options);
-    let mut world = World::new(Harness::global());
+    let mut world = World::with_std(Harness::global(), options.std);
     world.run(&ops);
     std::mem::take(&mut world.stats)
 }

@@ -274,6 +274,16 @@ pub enum Drive {
 
 /// An FMI call, or a short, legal sequence of them (`Init`, `Run`) that gets the fuzzer deep
 /// into the state machine quickly.
+///
+/// The ops are the same for both ABIs; in an FMI 3.0 program (`Options::std`) the FMI 2.0
+/// names map to their FMI 3.0 counterparts: `Instantiate` is `fmi3InstantiateCoSimulation`
+/// (`guid` the instantiation token, `callbacks` 0 and 1 a NULL `logMessage`, which is legal,
+/// `fmu_type` ≠ 1 asks for Event Mode or intermediate variables, which this FMU refuses,
+/// `resources` a native path), `Setup` is `fmi3EnterInitializationMode` with those experiment
+/// arguments, `Lifecycle` 0 the same with the defaults and 4 `fmi3EnterStepMode`, `Get`/`Set`
+/// pick FMI 3.0 variables (arrays) and may pass a wrong `nValues`, `Status` becomes
+/// [`Op::Fmi3Only`], `Unsupported` the FMI 3.0 derivative functions, `Platform`
+/// `fmi3GetVersion`.
 #[derive(Clone, Debug)]
 pub enum Op {
     Instantiate {
@@ -317,6 +327,8 @@ pub enum Op {
         ty: Ty,
         vrs: Vrs,
         value_null: bool,
+        /// FMI 3.0: `nValues` minus the variables' total size (0 right; always 0 in FMI 2.0).
+        n_values: i16,
     },
     Set {
         fmu: Which,
@@ -324,6 +336,8 @@ pub enum Op {
         vrs: Vrs,
         values: Values,
         value_null: bool,
+        /// As for `Get`.
+        n_values: i16,
     },
     DoStep {
         fmu: Which,
@@ -333,6 +347,8 @@ pub enum Op {
         t_offset: f64,
         h: f64,
         no_set_prior: i32,
+        /// FMI 3.0: 0 every out-argument given, k = 1..4 the k-th one NULL (always 0 in FMI 2.0).
+        null_out: u8,
     },
     /// Setup (start 0, optional stop), Enter, a few parameter writes, Exit.
     Init {
@@ -395,6 +411,33 @@ pub enum Op {
     Unsupported(Which, Target, u8),
     /// fmi2GetTypesPlatform and fmi2GetVersion.
     Platform(Which),
+    /// FMI 3.0 only: a function this Co-Simulation FMU without events, clocks, structural
+    /// parameters or derivatives does not support, or a getter/setter of a type it has no
+    /// variables of, with `n` value references (index into `world::FMI3_ONLY`).
+    Fmi3Only {
+        fmu: Which,
+        target: Target,
+        function: u8,
+        n: u8,
+    },
+}
+
+/// The C ABI a program drives: both binaries export both (docs/fmi.md, "FMI 3.0").
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Std {
+    #[default]
+    Fmi2,
+    Fmi3,
+}
+
+impl Std {
+    pub const BOTH: [Std; 2] = [Std::Fmi2, Std::Fmi3];
+    pub fn name(self) -> &'static str {
+        match self {
+            Std::Fmi2 => "FMI 2.0",
+            Std::Fmi3 => "FMI 3.0",
+        }
+    }
 }
 
 /// Generator switches.
@@ -404,6 +447,10 @@ pub struct Options {
     pub cross_fmu: bool,
     /// Largest number of ops per program.
     pub max_ops: usize,
+    /// The ABI the program drives. FMI 2.0 programs decode exactly as before FMI 3.0 was
+    /// added (the FMI 3.0 arguments read extra bytes only in FMI 3.0 programs), so their
+    /// reproducers and the seeded figures stay valid.
+    pub std: Std,
 }
 
 impl Default for Options {
@@ -411,6 +458,16 @@ impl Default for Options {
         Options {
             cross_fmu: true,
             max_ops: 256,
+            std: Std::Fmi2,
+        }
+    }
+}
+
+impl Options {
+    pub fn fmi3() -> Self {
+        Options {
+            std: Std::Fmi3,
+            ..Options::default()
         }
     }
 }
@@ -555,6 +612,20 @@ pub fn near_start_scale(x: f64) -> Option<f64> {
         .then(|| 2.0 * (bits & 0xffff) as f64 / 65535.0)
 }
 
+/// FMI 3.0's `nValues` error: mostly right, sometimes off by one or by more.
+fn n_values(s: &mut Src, o: &Options) -> i16 {
+    if o.std == Std::Fmi2 {
+        return 0;
+    }
+    match s.u8() % 10 {
+        0 => -1,
+        1 => 1,
+        2 => -(1 + i16::from(s.u8() % 16)),
+        3 => 1 + i16::from(s.u8()),
+        _ => 0,
+    }
+}
+
 fn ty(s: &mut Src) -> Ty {
     match s.u8() % 8 {
         0..=3 => Ty::Real,
@@ -679,6 +750,7 @@ fn op(s: &mut Src, o: &Options) -> Op {
             ty: ty(s),
             vrs: vrs(s),
             value_null: s.one_in(16),
+            n_values: n_values(s, o),
         },
         15..=18 => {
             let t = target(s, o);
@@ -691,6 +763,7 @@ fn op(s: &mut Src, o: &Options) -> Op {
                 values: values(s, ty, n),
                 vrs: v,
                 value_null: s.one_in(16),
+                n_values: n_values(s, o),
             }
         }
         19..=21 => Op::DoStep {
@@ -705,6 +778,11 @@ fn op(s: &mut Src, o: &Options) -> Op {
             t_offset: s.hostile_f64(),
             h: s.pick(STEPS),
             no_set_prior: s.c_bool(),
+            null_out: if o.std == Std::Fmi3 && s.one_in(12) {
+                1 + s.u8() % 4
+            } else {
+                0
+            },
         },
         22..=24 => Op::Init {
             fmu,
@@ -776,6 +854,12 @@ fn op(s: &mut Src, o: &Options) -> Op {
             blob: blob(s),
             into: if s.bool() { Handle::Null } else { handle(s) },
             outer_null: s.one_in(16),
+        },
+        37 if o.std == Std::Fmi3 => Op::Fmi3Only {
+            fmu,
+            target: target(s, o),
+            function: s.u8(),
+            n: if s.bool() { 0 } else { 1 + s.u8() % 3 },
         },
         37 => Op::Status {
             fmu,

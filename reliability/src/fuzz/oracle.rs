@@ -1,7 +1,13 @@
 //! What the harness expects of the FMUs, written from `docs/fmi.md` (the state-machine table,
 //! the per-variable set rules, the argument errors, the FMUstate byte format) independently of
 //! the layer's code: the fuzzer checks the binaries against the documentation.
+//!
+//! FMI 3.0 ([`F::allowed_in`] with [`Std::Fmi3`]) is written from the standard's state machine
+//! (FMI 3.0.2, §2.3 "State Machine and Semantics" and §4.2 "State Machine for Co-Simulation",
+//! docs/2_3_common_states.adoc and docs/4_2_co-simulation_api.adoc of
+//! modelica/fmi-standard at tag v3.0.2) and the deviations docs/fmi.md, "FMI 3.0", documents.
 
+pub use super::ops::Std;
 use crate::fmu::{Loaded, Var};
 use fmi2_import::{Causality, Initial, VarType, Variability};
 use sha2::{Digest, Sha256};
@@ -81,10 +87,35 @@ pub enum F {
     Instantiate,
     GetTypesPlatform,
     GetVersion,
+    // FMI 3.0 only: every one is refused by this FMU (docs/fmi.md, "FMI 3.0").
+    EnterEventMode,
+    EnterStepMode,
+    EnterConfigurationMode,
+    ExitConfigurationMode,
+    EvaluateDiscreteStates,
+    UpdateDiscreteStates,
+    GetNumberOfVariableDependencies,
+    GetVariableDependencies,
+    GetAdjointDerivative,
+    GetIntervalDecimal,
+    SetIntervalDecimal,
+    GetShiftDecimal,
+    // FMI 3.0 getters and setters of types the FMUs have no variables of.
+    GetFloat32,
+    SetFloat32,
+    GetInt8,
+    SetUInt64,
+    GetBinary,
+    SetBinary,
+    GetClock,
+    SetClock,
 }
 
 impl F {
+    /// FMI 2.0 functions.
     pub const COUNT: usize = 34;
+    /// FMI 3.0 functions the fuzzer calls (the FMI 2.0-only ones mapped or left out).
+    pub const COUNT3: usize = 45;
 
     pub fn name(self) -> &'static str {
         match self {
@@ -122,6 +153,122 @@ impl F {
             F::Instantiate => "fmi2Instantiate",
             F::GetTypesPlatform => "fmi2GetTypesPlatform",
             F::GetVersion => "fmi2GetVersion",
+            fmi3_only => fmi3_only.name_in(Std::Fmi3),
+        }
+    }
+
+    /// The C name in `std` (FMI 2.0 functions without an FMI 3.0 twin keep their name).
+    pub fn name_in(self, std: Std) -> &'static str {
+        if std == Std::Fmi2 {
+            return self.name();
+        }
+        match self {
+            F::SetDebugLogging => "fmi3SetDebugLogging",
+            F::FreeInstance => "fmi3FreeInstance",
+            F::SetupExperiment | F::EnterInitializationMode => "fmi3EnterInitializationMode",
+            F::ExitInitializationMode => "fmi3ExitInitializationMode",
+            F::Terminate => "fmi3Terminate",
+            F::Reset => "fmi3Reset",
+            F::GetReal => "fmi3GetFloat64",
+            F::GetInteger => "fmi3GetInt32",
+            F::GetBoolean => "fmi3GetBoolean",
+            F::GetString => "fmi3GetString",
+            F::SetReal => "fmi3SetFloat64",
+            F::SetInteger => "fmi3SetInt32",
+            F::SetBoolean => "fmi3SetBoolean",
+            F::SetString => "fmi3SetString",
+            F::GetFMUstate => "fmi3GetFMUState",
+            F::SetFMUstate => "fmi3SetFMUState",
+            F::FreeFMUstate => "fmi3FreeFMUState",
+            F::SerializedFMUstateSize => "fmi3SerializedFMUStateSize",
+            F::SerializeFMUstate => "fmi3SerializeFMUState",
+            F::DeSerializeFMUstate => "fmi3DeserializeFMUState",
+            F::GetDirectionalDerivative => "fmi3GetDirectionalDerivative",
+            F::GetRealOutputDerivatives => "fmi3GetOutputDerivatives",
+            F::DoStep => "fmi3DoStep",
+            F::Instantiate => "fmi3InstantiateCoSimulation",
+            F::GetVersion => "fmi3GetVersion",
+            F::EnterEventMode => "fmi3EnterEventMode",
+            F::EnterStepMode => "fmi3EnterStepMode",
+            F::EnterConfigurationMode => "fmi3EnterConfigurationMode",
+            F::ExitConfigurationMode => "fmi3ExitConfigurationMode",
+            F::EvaluateDiscreteStates => "fmi3EvaluateDiscreteStates",
+            F::UpdateDiscreteStates => "fmi3UpdateDiscreteStates",
+            F::GetNumberOfVariableDependencies => "fmi3GetNumberOfVariableDependencies",
+            F::GetVariableDependencies => "fmi3GetVariableDependencies",
+            F::GetAdjointDerivative => "fmi3GetAdjointDerivative",
+            F::GetIntervalDecimal => "fmi3GetIntervalDecimal",
+            F::SetIntervalDecimal => "fmi3SetIntervalDecimal",
+            F::GetShiftDecimal => "fmi3GetShiftDecimal",
+            F::GetFloat32 => "fmi3GetFloat32",
+            F::SetFloat32 => "fmi3SetFloat32",
+            F::GetInt8 => "fmi3GetInt8",
+            F::SetUInt64 => "fmi3SetUInt64",
+            F::GetBinary => "fmi3GetBinary",
+            F::SetBinary => "fmi3SetBinary",
+            F::GetClock => "fmi3GetClock",
+            F::SetClock => "fmi3SetClock",
+            other => other.name(),
+        }
+    }
+
+    /// The state table of `std`: may `self` be called in `m`?
+    ///
+    /// FMI 3.0 (FMI 3.0.2 §2.3, §4.2; the states numbered as FMI 2.0's, docs/fmi.md "FMI
+    /// 3.0": Step Mode = stepComplete, "Step Mode after fmi3Discard" = stepFailed):
+    /// - super state *FMU State Settable* (every state but *fatal*, which FMI 3.0 leaves
+    ///   through fmi3FreeInstance only): fmi3SetDebugLogging, fmi3Reset, fmi3FreeInstance and
+    ///   the six FMU-state functions;
+    /// - *Instantiated*: fmi3Set{VariableType} (per variable: variability ≠ constant,
+    ///   initial exact or approx), fmi3EnterConfigurationMode, fmi3EnterInitializationMode;
+    /// - *Initialization Mode*: fmi3Set (initial = exact, and inputs), fmi3Get,
+    ///   fmi3ExitInitializationMode (→ Step Mode, as `eventModeUsed` is false);
+    /// - super state *Initialized* (Step Mode): fmi3Terminate;
+    /// - *Step Mode*: fmi3Set (inputs, tunable parameters), fmi3Get, fmi3DoStep,
+    ///   fmi3GetOutputDerivatives, fmi3GetDirectionalDerivative / AdjointDerivative;
+    /// - *Terminated*: fmi3Get (and the derivatives);
+    /// - *Configuration*, *Reconfiguration* and *Event Mode* cannot be entered: "must not be
+    ///   called if the FMU contains no structural parameter" (fmi3EnterConfigurationMode) and
+    ///   "must not be called, if fmi3InstantiateCoSimulation signaled eventModeUsed = fmi3False,
+    ///   which can be forced by the FMU with hasEventMode = false" (fmi3EnterEventMode); so
+    ///   fmi3EnterStepMode (Event Mode → Step Mode) has no legal call either.
+    ///
+    /// The deviations docs/fmi.md documents (the FMI 2.0 ones, kept for FMI 3.0): fmi3Error
+    /// for an argument error leaves the instance as it was instead of entering *Terminated*
+    /// (FMI 3.0 §2.3.1; SPEC §9 needs the instance usable); getters stay allowed in the
+    /// *error* state for debugging; fmi3FreeInstance is accepted in *fatal*. The functions
+    /// the FMU does not support are refused as "not supported" in every state but *fatal*
+    /// (where the standard forbids them anyway, the result is the same fmi3Error), so they
+    /// count as allowed here and their prediction is an error.
+    pub fn allowed_in(self, std: Std, m: M) -> bool {
+        if std == Std::Fmi2 {
+            return self.allowed(m);
+        }
+        let get = matches!(
+            m,
+            M::Init | M::StepComplete | M::StepFailed | M::Terminated | M::Error
+        );
+        let set = matches!(m, M::Instantiated | M::Init | M::StepComplete);
+        match self {
+            F::GetFloat32 | F::GetInt8 | F::GetBinary | F::GetClock => get,
+            F::SetFloat32 | F::SetUInt64 | F::SetBinary | F::SetClock => set,
+            F::EnterEventMode
+            | F::EnterStepMode
+            | F::EnterConfigurationMode
+            | F::ExitConfigurationMode
+            | F::EvaluateDiscreteStates
+            | F::UpdateDiscreteStates
+            | F::GetNumberOfVariableDependencies
+            | F::GetVariableDependencies
+            | F::GetAdjointDerivative
+            | F::GetIntervalDecimal
+            | F::SetIntervalDecimal
+            | F::GetShiftDecimal
+            | F::GetDirectionalDerivative
+            | F::GetRealOutputDerivatives => m != M::Fatal,
+            // Shared with FMI 2.0: the same masks of the shared core, which the list above
+            // agrees with (fmi3EnterInitializationMode is FMI 2.0's SetupExperiment + Enter).
+            f => f.allowed(m),
         }
     }
 
@@ -133,6 +280,27 @@ impl F {
         let not_fatal = m != Fatal;
         match self {
             F::GetTypesPlatform | F::GetVersion | F::FreeInstance | F::Instantiate => true,
+            // FMI 3.0 only (not FMI 2.0 functions): see `allowed_in`.
+            F::EnterEventMode
+            | F::EnterStepMode
+            | F::EnterConfigurationMode
+            | F::ExitConfigurationMode
+            | F::EvaluateDiscreteStates
+            | F::UpdateDiscreteStates
+            | F::GetNumberOfVariableDependencies
+            | F::GetVariableDependencies
+            | F::GetAdjointDerivative
+            | F::GetIntervalDecimal
+            | F::SetIntervalDecimal
+            | F::GetShiftDecimal
+            | F::GetFloat32
+            | F::SetFloat32
+            | F::GetInt8
+            | F::SetUInt64
+            | F::GetBinary
+            | F::SetBinary
+            | F::GetClock
+            | F::SetClock => F::allowed_in(self, Std::Fmi3, m),
             F::SetDebugLogging | F::Reset | F::CancelStep => not_fatal,
             F::SetupExperiment | F::EnterInitializationMode => m == Instantiated,
             F::ExitInitializationMode => m == Init,
@@ -183,6 +351,26 @@ impl F {
                 | F::GetIntegerStatus
                 | F::GetBooleanStatus
                 | F::GetStringStatus
+                | F::EnterEventMode
+                | F::EnterStepMode
+                | F::EnterConfigurationMode
+                | F::ExitConfigurationMode
+                | F::EvaluateDiscreteStates
+                | F::UpdateDiscreteStates
+                | F::GetNumberOfVariableDependencies
+                | F::GetVariableDependencies
+                | F::GetAdjointDerivative
+                | F::GetIntervalDecimal
+                | F::SetIntervalDecimal
+                | F::GetShiftDecimal
+                | F::GetFloat32
+                | F::SetFloat32
+                | F::GetInt8
+                | F::SetUInt64
+                | F::GetBinary
+                | F::SetBinary
+                | F::GetClock
+                | F::SetClock
         )
     }
 }

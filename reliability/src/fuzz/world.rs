@@ -22,6 +22,11 @@
 //!
 //! A violation panics with the program position and the call; the callers (the smoke run,
 //! libFuzzer, the campaign binary) report it.
+//!
+//! The same executor drives the FMI 3.0 ABI of the same binaries (`World::with_std`): the
+//! shadow, the oracle's predictions and every check above are shared; what differs (the
+//! argument lists, arrays and `nValues`, the `logMessage` callback, the out-arguments of
+//! `fmi3DoStep`, the functions FMI 3.0 adds) is in `world_fmi3.rs`.
 
 use super::ops::*;
 use super::oracle::{self, F, Header, M};
@@ -29,6 +34,7 @@ use crate::abi::{self, C, State};
 use crate::binaries::{self, Which};
 use crate::fmu::Loaded;
 use crate::log::{self, Sink};
+use abi3::{Abi, GUARD, GUARD_PTR, Refs, var_type};
 use core::ffi::{c_char, c_int, c_void};
 use fmi2::types::fmi2CallbackFunctions;
 use fmi2_import::VarType;
@@ -43,6 +49,9 @@ pub struct Harness {
     pub ftc: Loaded,
     resources_ok: String,
     resources_bad: String,
+    /// The same directories as native paths (FMI 3.0's `resourcePath`).
+    dir_ok: String,
+    dir_bad: String,
     gains_ok: String,
     gains_bad: String,
 }
@@ -57,6 +66,8 @@ impl Harness {
             ftc: Loaded::load(Which::Ftc)?,
             resources_ok: uri(ok_dir),
             resources_bad: uri(bad_dir),
+            dir_ok: format!("{}/", ok_dir.display()),
+            dir_bad: format!("{}/", bad_dir.display()),
             gains_ok: ok_dir.join("gains.toml").display().to_string(),
             gains_bad: bad_dir.join("gains.toml").display().to_string(),
         })
@@ -207,6 +218,8 @@ pub struct World<'h> {
     scratch: Vec<u64>,
     /// Accept fmi2Fatal (never, in the campaign; tests of known-fatal paths set it).
     pub allow_fatal: bool,
+    /// The ABI the program drives.
+    pub std: Std,
 }
 
 macro_rules! violation {
@@ -215,9 +228,20 @@ macro_rules! violation {
     };
 }
 
+// After the macro, which it uses.
+#[path = "world_fmi3.rs"]
+mod abi3;
+pub use abi3::FMI3_ONLY;
+
 impl<'h> World<'h> {
     pub fn new(h: &'h Harness) -> Self {
+        Self::with_std(h, Std::Fmi2)
+    }
+
+    /// A world that drives the `std` ABI of both binaries.
+    pub fn with_std(h: &'h Harness, std: Std) -> Self {
         World {
+            std,
             h,
             slots: Default::default(),
             freed: Vec::new(),
@@ -274,31 +298,31 @@ impl<'h> World<'h> {
         if let Some(b) = &self.inst(w, s).cached {
             return Some(b.clone());
         }
-        let api = &self.h.fmu(w).api;
+        let api = self.abi(w);
         let mark = self.inst(w, s).sink.len();
         let mut st: State = core::ptr::null_mut();
         // SAFETY: `c` is live; the pointers are valid locals.
-        let r = unsafe { (api.get_fmu_state)(c, &mut st) };
+        let r = unsafe { api.get_fmu_state(c, &mut st) };
         if r != abi::OK || st.is_null() {
             violation!(
                 self,
                 "probe: fmi2GetFMUstate returned {} in state {}: {:?}",
-                abi::status_name(r),
+                self.status_name(r),
                 m.name(),
                 self.inst(w, s).sink.since(mark)
             );
         }
         let mut n = 0usize;
-        let r = unsafe { (api.serialized_fmu_state_size)(c, st, &mut n) };
+        let r = unsafe { api.serialized_fmu_state_size(c, st, &mut n) };
         if r != abi::OK {
             violation!(self, "probe: fmi2SerializedFMUstateSize returned {r}");
         }
         let mut b = vec![0u8; n];
-        let r = unsafe { (api.serialize_fmu_state)(c, st, b.as_mut_ptr() as *mut c_char, n) };
+        let r = unsafe { api.serialize_fmu_state(c, st, b.as_mut_ptr(), n) };
         if r != abi::OK {
             violation!(self, "probe: fmi2SerializeFMUstate returned {r}");
         }
-        let r = unsafe { (api.free_fmu_state)(c, &mut st) };
+        let r = unsafe { api.free_fmu_state(c, &mut st) };
         if r != abi::OK || !st.is_null() {
             violation!(self, "probe: fmi2FreeFMUstate returned {r}");
         }
@@ -344,15 +368,19 @@ impl<'h> World<'h> {
         d: Dest,
         f: F,
         mut pred: Pred,
-        call: impl FnOnce(&abi::Api, C) -> i32,
+        call: impl FnOnce(Abi<'h>, C) -> i32,
     ) -> (i32, Vec<log::Entry>) {
-        let api = &self.h.fmu(fw).api;
+        let api = self.abi(fw);
         let (c, before) = match d {
             Dest::Null => {
                 let r = call(api, core::ptr::null_mut());
                 self.record(fw, f, M::Instantiated, r, true);
                 if f != F::FreeInstance && r != abi::ERROR {
-                    violation!(self, "{} with a NULL component returned {r}", f.name());
+                    violation!(
+                        self,
+                        "{} with a NULL component returned {r}",
+                        f.name_in(self.std)
+                    );
                 }
                 return (r, Vec::new());
             }
@@ -366,10 +394,10 @@ impl<'h> World<'h> {
                     violation!(
                         self,
                         "{} of {} accepted an instance of {} ({})",
-                        f.name(),
+                        f.name_in(self.std),
                         fw.model_identifier(),
                         w.model_identifier(),
-                        abi::status_name(r)
+                        self.status_name(r)
                     );
                 }
                 let logged = self.inst(w, s).sink.since(mark);
@@ -386,7 +414,7 @@ impl<'h> World<'h> {
         };
         let Dest::Live(w, s) = d else { unreachable!() };
         let m = self.inst(w, s).sh.m;
-        if !f.allowed(m) {
+        if !f.allowed_in(self.std, m) {
             pred = Pred::Illegal;
         }
         let mark = self.inst(w, s).sink.len();
@@ -395,7 +423,11 @@ impl<'h> World<'h> {
         let msgs = self.inst(w, s).sink.since(mark);
         self.check_log(w, s, f, r, &msgs);
         if !(0..=4).contains(&r) {
-            violation!(self, "{} returned {r}, not an fmi2Status", f.name());
+            violation!(
+                self,
+                "{} returned {r}, not an fmi2Status",
+                f.name_in(self.std)
+            );
         }
         if r == abi::FATAL {
             self.inst_mut(w, s).sh.m = M::Fatal;
@@ -404,7 +436,7 @@ impl<'h> World<'h> {
                 violation!(self, "a panic reached the boundary: {msgs:?}");
             }
             if !self.allow_fatal {
-                violation!(self, "{} returned fmi2Fatal: {msgs:?}", f.name());
+                violation!(self, "{} returned fmi2Fatal: {msgs:?}", f.name_in(self.std));
             }
             return (r, msgs);
         }
@@ -430,9 +462,9 @@ impl<'h> World<'h> {
             violation!(
                 self,
                 "{} in state {} returned {}, expected {pred:?}; log: {msgs:?}",
-                f.name(),
+                f.name_in(self.std),
                 m.name(),
-                abi::status_name(r)
+                self.status_name(r)
             );
         }
         if r == abi::ERROR {
@@ -456,7 +488,7 @@ impl<'h> World<'h> {
                     violation!(
                         self,
                         "{} returned fmi2Error ({text}) but changed the instance",
-                        f.name()
+                        f.name_in(self.std)
                     );
                 }
             }
@@ -464,7 +496,7 @@ impl<'h> World<'h> {
             self.inst_mut(w, s).cached = None;
             let after = self.probe(w, s);
             if after != before {
-                violation!(self, "{} changed the instance's state", f.name());
+                violation!(self, "{} changed the instance's state", f.name_in(self.std));
             }
         } else {
             self.inst_mut(w, s).cached = None;
@@ -484,12 +516,10 @@ impl<'h> World<'h> {
 
     fn check_log(&self, w: Which, s: usize, f: F, r: i32, msgs: &[log::Entry]) {
         let i = self.inst(w, s);
-        for e in msgs {
+        // FMI 3.0's logMessage has neither a format string nor the instance name.
+        for e in msgs.iter().filter(|_| self.std == Std::Fmi2) {
             if e.format.as_deref() != Some("%s") {
                 violation!(self, "log line not sent as (\"%s\", message): {e:?}");
-            }
-            if !oracle::CATEGORIES.contains(&e.category.as_str()) {
-                violation!(self, "undeclared log category: {e:?}");
             }
             if e.instance != i.name {
                 violation!(
@@ -498,6 +528,11 @@ impl<'h> World<'h> {
                     e.instance,
                     i.name
                 );
+            }
+        }
+        for e in msgs {
+            if !oracle::CATEGORIES.contains(&e.category.as_str()) {
+                violation!(self, "undeclared log category: {e:?}");
             }
         }
         if !i.logger {
@@ -517,13 +552,13 @@ impl<'h> World<'h> {
                 violation!(
                     self,
                     "{} returned {} with {} error lines: {msgs:?}",
-                    f.name(),
-                    abi::status_name(r),
+                    f.name_in(self.std),
+                    self.status_name(r),
                     errors.len()
                 );
             }
             let m = &errors[0].message;
-            let prefix = format!("{}: ", f.name());
+            let prefix = format!("{}: ", f.name_in(self.std));
             if !m.starts_with(&prefix) || m.len() <= prefix.len() + 3 {
                 violation!(
                     self,
@@ -534,8 +569,8 @@ impl<'h> World<'h> {
             violation!(
                 self,
                 "{} returned {} but logged an error: {errors:?}",
-                f.name(),
-                abi::status_name(r)
+                f.name_in(self.std),
+                self.status_name(r)
             );
         }
     }
@@ -569,12 +604,20 @@ impl<'h> World<'h> {
 
     fn vrs_of(&self, w: Which, ty: Ty) -> (&'h [u32], [&'h [u32]; 3]) {
         let f = self.h.fmu(w);
-        let (a, b, c, d) = (
-            &f.reals[..],
-            &f.integers[..],
-            &f.booleans[..],
-            &f.strings[..],
-        );
+        let (a, b, c, d) = match self.std {
+            Std::Fmi2 => (
+                &f.reals[..],
+                &f.integers[..],
+                &f.booleans[..],
+                &f.strings[..],
+            ),
+            Std::Fmi3 => (
+                &f.refs3[0][..],
+                &f.refs3[1][..],
+                &f.refs3[2][..],
+                &f.refs3[3][..],
+            ),
+        };
         match ty {
             Ty::Real => (a, [b, c, d]),
             Ty::Integer => (b, [a, c, d]),
@@ -604,6 +647,15 @@ impl<'h> World<'h> {
                             } else {
                                 pool[i as usize % pool.len()]
                             }
+                        }
+                        // FMI 3.0: an array element's FMI 2.0 reference is not a reference.
+                        Pick::Raw(x)
+                            if self.std == Std::Fmi3
+                                && x % 4 == 0
+                                && !self.h.fmu(w).inner3.is_empty() =>
+                        {
+                            let inner = &self.h.fmu(w).inner3;
+                            inner[(x / 4) as usize % inner.len()]
                         }
                         Pick::Raw(x) => x,
                         Pick::Beyond => self.h.fmu(w).max_vr + 1,
@@ -829,10 +881,10 @@ impl<'h> World<'h> {
         let Some(i) = self.slots[idx(w)][s].take() else {
             return;
         };
-        let api = &self.h.fmu(w).api;
+        let api = self.abi(w);
         let mark = i.sink.len();
         // SAFETY: `i.c` is live; it is not used again.
-        unsafe { (api.free_instance)(i.c) };
+        unsafe { api.free_instance(i.c) };
         self.record(w, F::FreeInstance, i.sh.m, abi::OK, false);
         for e in i.sink.since(mark) {
             if e.status == abi::ERROR || e.status == abi::FATAL {
@@ -845,6 +897,27 @@ impl<'h> World<'h> {
 
     fn exec(&mut self, op: &Op) {
         match op {
+            Op::Instantiate {
+                fmu,
+                slot,
+                name,
+                fmu_type,
+                guid,
+                resources,
+                callbacks,
+                visible,
+                logging_on,
+            } if self.std == Std::Fmi3 => self.instantiate3(
+                *fmu,
+                *slot as usize,
+                name,
+                *fmu_type,
+                *guid,
+                *resources,
+                *callbacks,
+                *visible,
+                *logging_on,
+            ),
             Op::Instantiate {
                 fmu,
                 slot,
@@ -870,7 +943,7 @@ impl<'h> World<'h> {
                 Dest::Live(w, s) => self.free(w, s),
                 d => {
                     self.invoke(*w, d, F::FreeInstance, Pred::Any, |api, c| {
-                        unsafe { (api.free_instance)(c) };
+                        unsafe { api.free_instance(c) };
                         abi::ERROR
                     });
                 }
@@ -910,8 +983,9 @@ impl<'h> World<'h> {
                 ty,
                 vrs,
                 value_null,
+                n_values,
             } => {
-                self.get(*fmu, *target, *ty, vrs, *value_null);
+                self.get(*fmu, *target, *ty, vrs, *value_null, *n_values);
             }
             Op::Set {
                 fmu,
@@ -919,8 +993,9 @@ impl<'h> World<'h> {
                 vrs,
                 values,
                 value_null,
+                n_values,
             } => {
-                self.set(*fmu, *target, vrs, values, *value_null);
+                self.set(*fmu, *target, vrs, values, *value_null, *n_values);
             }
             Op::DoStep {
                 fmu,
@@ -929,8 +1004,17 @@ impl<'h> World<'h> {
                 t_offset,
                 h,
                 no_set_prior,
+                null_out,
             } => {
-                self.do_step(*fmu, *target, *t_kind, *t_offset, *h, *no_set_prior);
+                self.do_step(
+                    *fmu,
+                    *target,
+                    *t_kind,
+                    *t_offset,
+                    *h,
+                    *no_set_prior,
+                    *null_out,
+                );
             }
             Op::Init {
                 fmu,
@@ -984,8 +1068,18 @@ impl<'h> World<'h> {
                 function,
                 kind,
                 value_null,
-            } => self.status(*fmu, *target, *function, *kind, *value_null),
+            } if self.std == Std::Fmi2 => self.status(*fmu, *target, *function, *kind, *value_null),
+            // Never decoded for FMI 3.0 (which has no status queries); `Fmi3Only` instead.
+            Op::Status { fmu, target, .. } => self.fmi3_only(*fmu, *target, 0, 0),
+            Op::Unsupported(w, t, k) if self.std == Std::Fmi3 => self.unsupported3(*w, *t, *k),
             Op::Unsupported(w, t, k) => self.unsupported(*w, *t, *k),
+            Op::Fmi3Only {
+                fmu,
+                target,
+                function,
+                n,
+            } => self.fmi3_only(*fmu, *target, *function, *n),
+            Op::Platform(w) if self.std == Std::Fmi3 => self.version3(*w),
             Op::Platform(w) => {
                 let api = &self.h.fmu(*w).api;
                 self.stats.calls += 2;
@@ -1009,20 +1103,7 @@ impl<'h> World<'h> {
         visible: i32,
         logging_on: i32,
     ) {
-        if self.slots[idx(w)][slot].is_some() {
-            self.free(w, slot);
-        }
-        self.counter += 1;
-        let name_bytes = match name {
-            Str::Text("inst") => {
-                let mut b =
-                    format!("{}-{slot}-{}", w.model_identifier(), self.counter).into_bytes();
-                b.push(0);
-                Some(b)
-            }
-            other => self.c_string(other),
-        };
-        let name_ok = self.str_ok(name) && !matches!(name, Str::Text(""));
+        let (name_bytes, name_ok) = self.instance_name(w, slot, name);
         let fmu = self.h.fmu(w);
         let guid_s: Option<CString> = match guid {
             0 => Some(CString::new(fmu.guid.clone()).expect("GUID")),
@@ -1062,41 +1143,78 @@ impl<'h> World<'h> {
             )
         };
         let expect_ok = callbacks != 0 && name_ok && fmu_type == 1 && guid == 0;
-        let status = if c.is_null() { abi::ERROR } else { abi::OK };
-        self.record(w, F::Instantiate, M::Instantiated, status, false);
-        let msgs = sink.all();
-        for e in &msgs {
+        for e in &sink.all() {
             if e.format.as_deref() != Some("%s") {
                 violation!(self, "log line not sent as (\"%s\", message): {e:?}");
             }
         }
+        self.instantiated(w, c, expect_ok, callbacks == 2, &sink);
+        if c.is_null() {
+            return;
+        }
+        self.adopt(w, slot, c, &name_bytes, sink, cb, callbacks == 2);
+    }
+
+    /// The checks after an instantiation function: NULL exactly when the arguments are bad,
+    /// then one error line naming the function (if there is a logger), else no error line.
+    fn instantiated(&mut self, w: Which, c: C, expect_ok: bool, logger: bool, sink: &Sink) {
+        let f = F::Instantiate.name_in(self.std);
+        let status = if c.is_null() { abi::ERROR } else { abi::OK };
+        self.record(w, F::Instantiate, M::Instantiated, status, false);
+        let msgs = sink.all();
         let errors = msgs.iter().filter(|e| e.status == abi::ERROR).count();
         if c.is_null() {
             if expect_ok {
-                violation!(self, "fmi2Instantiate returned NULL: {msgs:?}");
+                violation!(self, "{f} returned NULL: {msgs:?}");
             }
-            if callbacks == 2
-                && (errors != 1
-                    || !msgs
-                        .iter()
-                        .any(|e| e.message.starts_with("fmi2Instantiate: ")))
-            {
-                violation!(
-                    self,
-                    "a failed fmi2Instantiate must log one error line: {msgs:?}"
-                );
+            let prefix = format!("{f}: ");
+            if logger && (errors != 1 || !msgs.iter().any(|e| e.message.starts_with(&prefix))) {
+                violation!(self, "a failed {f} must log one error line: {msgs:?}");
             }
             return;
         }
         if !expect_ok {
-            violation!(self, "fmi2Instantiate accepted bad arguments");
+            violation!(self, "{f} accepted bad arguments");
         }
         if errors != 0 {
-            violation!(
-                self,
-                "a successful fmi2Instantiate logged an error: {msgs:?}"
-            );
+            violation!(self, "a successful {f} logged an error: {msgs:?}");
         }
+    }
+
+    /// Free the slot for a new instance; its name as bytes (None: NULL) and whether the name
+    /// is one the FMU must accept.
+    fn instance_name(&mut self, w: Which, slot: usize, name: &Str) -> (Option<Vec<u8>>, bool) {
+        if self.slots[idx(w)][slot].is_some() {
+            self.free(w, slot);
+        }
+        self.counter += 1;
+        let name_bytes = match name {
+            Str::Text("inst") => {
+                let mut b =
+                    format!("{}-{slot}-{}", w.model_identifier(), self.counter).into_bytes();
+                b.push(0);
+                Some(b)
+            }
+            other => self.c_string(other),
+        };
+        (
+            name_bytes,
+            self.str_ok(name) && !matches!(name, Str::Text("")),
+        )
+    }
+
+    /// A new instance in `slot`, with a fresh shadow, checked at once.
+    #[allow(clippy::too_many_arguments)]
+    fn adopt(
+        &mut self,
+        w: Which,
+        slot: usize,
+        c: C,
+        name_bytes: &Option<Vec<u8>>,
+        sink: Box<Sink>,
+        cb: Box<fmi2CallbackFunctions>,
+        logger: bool,
+    ) {
         let name = CStr::from_bytes_with_nul(name_bytes.as_deref().unwrap_or(b"\0"))
             .map(|c| c.to_string_lossy().into_owned())
             .unwrap_or_default();
@@ -1105,7 +1223,7 @@ impl<'h> World<'h> {
             name,
             sink,
             _callbacks: cb,
-            logger: callbacks == 2,
+            logger,
             sh: Shadow {
                 m: M::Instantiated,
                 time: 0.0,
@@ -1135,15 +1253,34 @@ impl<'h> World<'h> {
             || (stop_defined != 0 && !(stop.is_finite() && stop >= start))
             || (tol_defined != 0 && !(tol.is_finite() && tol >= 0.0));
         let pred = if bad { Pred::MustError } else { Pred::MustOk };
-        let (r, _) = self.invoke(w, d, F::SetupExperiment, pred, |api, c| unsafe {
-            (api.setup_experiment)(c, tol_defined, tol, start, stop_defined, stop)
+        // FMI 3.0 has no fmi2SetupExperiment: its arguments are fmi3EnterInitializationMode's.
+        let f = match self.std {
+            Std::Fmi2 => F::SetupExperiment,
+            Std::Fmi3 => F::EnterInitializationMode,
+        };
+        let (r, _) = self.invoke(w, d, f, pred, |api, c| unsafe {
+            match api {
+                Abi::V2(a) => (a.setup_experiment)(c, tol_defined, tol, start, stop_defined, stop),
+                Abi::V3(a) => (a.enter_initialization_mode)(
+                    c,
+                    u8::from(tol_defined != 0),
+                    tol,
+                    start,
+                    u8::from(stop_defined != 0),
+                    stop,
+                ),
+            }
         });
         if let Dest::Live(w, s) = d {
             if r == abi::OK {
+                let fmi3 = self.std == Std::Fmi3;
                 let sh = &mut self.inst_mut(w, s).sh;
                 sh.start = start;
                 sh.time = start;
                 sh.stop = (stop_defined != 0).then_some(stop);
+                if fmi3 {
+                    sh.m = M::Init;
+                }
             }
             self.verify(w, s);
         }
@@ -1151,21 +1288,27 @@ impl<'h> World<'h> {
     }
 
     fn lifecycle(&mut self, w: Which, t: Target, k: u8) -> i32 {
+        if k == 0 && self.std == Std::Fmi3 {
+            // The experiment of a master that has none: no tolerance, from 0, no stop time.
+            return self.setup(w, t, 0, 0.0, 0.0, 0, 0.0);
+        }
         let d = self.dest(w, t);
         let (f, pred) = match k {
             0 => (F::EnterInitializationMode, Pred::MustOk),
             1 => (F::ExitInitializationMode, Pred::Any),
             2 => (F::Terminate, Pred::MustOk),
             3 => (F::Reset, Pred::MustOk),
+            _ if self.std == Std::Fmi3 => (F::EnterStepMode, Pred::MustError),
             _ => (F::CancelStep, Pred::MustError),
         };
         let (r, _) = self.invoke(w, d, f, pred, |api, c| unsafe {
-            match k {
-                0 => (api.enter_initialization_mode)(c),
-                1 => (api.exit_initialization_mode)(c),
-                2 => (api.terminate)(c),
-                3 => (api.reset)(c),
-                _ => (api.cancel_step)(c),
+            match (k, api) {
+                (0, Abi::V2(a)) => (a.enter_initialization_mode)(c),
+                (1, _) => api.exit_initialization_mode(c),
+                (2, _) => api.terminate(c),
+                (3, _) => api.reset(c),
+                (_, Abi::V2(a)) => (a.cancel_step)(c),
+                (_, Abi::V3(a)) => (a.enter_step_mode)(c),
             }
         });
         if let Dest::Live(w, s) = d {
@@ -1241,7 +1384,11 @@ impl<'h> World<'h> {
             ptrs.as_ptr()
         };
         self.invoke(w, d, F::SetDebugLogging, pred, |api, c| unsafe {
-            (api.set_debug_logging)(c, on, count, arr)
+            match api {
+                Abi::V2(a) => (a.set_debug_logging)(c, on, count, arr),
+                // fmi3Boolean is a byte: an int other than 0/1 arrives truncated, as from C.
+                Abi::V3(a) => (a.set_debug_logging)(c, on as u8, count, arr),
+            }
         });
     }
 
@@ -1257,15 +1404,67 @@ impl<'h> World<'h> {
             .all(|vr| oracle::typed(self.h.fmu(w), *vr, vt).is_some())
     }
 
-    fn get(&mut self, w: Which, t: Target, ty: Ty, v: &Vrs, value_null: bool) -> (i32, Vec<f64>) {
+    /// The reference array of a Get/Set call and what the oracle knows of it.
+    fn refs(&self, w: Which, ty: Ty, v: &Vrs) -> Refs {
+        let (vrs, nvr) = self.build_vrs(w, ty, v);
+        let fmu = self.h.fmu(w);
+        let mut elems: Vec<Option<u32>> = Vec::new();
+        let mut ok = true;
+        match (&vrs, self.std) {
+            (None, _) => elems.resize(nvr, None),
+            (Some(x), Std::Fmi2) => {
+                ok = self.vrs_valid(w, ty, x);
+                elems.extend(x.iter().map(|vr| Some(*vr)));
+            }
+            // An FMI 3.0 reference is a variable: an array stands for all its elements.
+            (Some(x), Std::Fmi3) => {
+                for vr in x {
+                    match fmu.var3(*vr).filter(|v| v.ty == var_type(ty)) {
+                        Some(v) => elems.extend(v.elements.iter().map(|e| Some(*e))),
+                        None => {
+                            ok = false;
+                            elems.push(None);
+                        }
+                    }
+                }
+            }
+        }
+        Refs {
+            vrs,
+            nvr,
+            elems,
+            ok,
+        }
+    }
+
+    /// The `nValues` a call passes (FMI 3.0; FMI 2.0 has one value per reference).
+    fn count_values(&self, rf: &Refs, delta: i16) -> usize {
+        match self.std {
+            Std::Fmi2 => rf.nvr,
+            Std::Fmi3 => (rf.elems.len() as i64 + i64::from(delta)).max(0) as usize,
+        }
+    }
+
+    fn get(
+        &mut self,
+        w: Which,
+        t: Target,
+        ty: Ty,
+        v: &Vrs,
+        value_null: bool,
+        n_values: i16,
+    ) -> (i32, Vec<f64>) {
         let d = self.dest(w, t);
-        let (vrs, n) = self.build_vrs(w, ty, v);
+        let rf = self.refs(w, ty, v);
+        let nv = self.count_values(&rf, n_values);
         let state = match d {
             Dest::Live(w, s) => self.inst(w, s).sh.m,
             _ => M::Instantiated,
         };
-        let valid = vrs.as_deref().is_none_or(|x| self.vrs_valid(w, ty, x))
-            && (n == 0 || (vrs.is_some() && !value_null));
+        let valid = rf.ok
+            && nv == rf.elems.len()
+            && (rf.nvr == 0 || rf.vrs.is_some())
+            && (nv == 0 || !value_null);
         let pred = if !valid {
             Pred::MustError
         } else if state == M::Init {
@@ -1273,70 +1472,63 @@ impl<'h> World<'h> {
         } else {
             Pred::MustOk
         };
-        let vp = vrs.as_ref().map_or(core::ptr::null(), |x| x.as_ptr());
-        let mut reals = vec![f64::from_bits(0x7ff4_0000_dead_beef); n.max(1)];
-        let mut ints = vec![i32::MIN + 7; n.max(1)];
-        let mut strs: Vec<*const c_char> = vec![core::ptr::null(); n.max(1)];
+        let (vp, nvr) = (
+            rf.vrs.as_ref().map_or(core::ptr::null(), |x| x.as_ptr()),
+            rf.nvr,
+        );
+        // `nValues` values and a guard after them: nothing may be written past `nValues`.
+        let mut reals = vec![f64::from_bits(0x7ff4_0000_dead_beef); nv + GUARD];
+        let mut ints = vec![i32::MIN + 7; nv + GUARD];
+        let mut bytes = vec![0xa5u8; nv + GUARD];
+        let mut strs: Vec<*const c_char> = vec![GUARD_PTR; nv + GUARD];
+        let out = |p: *mut u8| if value_null { core::ptr::null_mut() } else { p };
+        let (rp, ip, bp, sp) = (
+            out(reals.as_mut_ptr().cast()).cast::<f64>(),
+            out(ints.as_mut_ptr().cast()).cast::<i32>(),
+            out(bytes.as_mut_ptr()),
+            out(strs.as_mut_ptr().cast()).cast::<*const c_char>(),
+        );
         // In initialization mode a read of a computed output may fail with the parameters'
         // validation message (docs/fmi.md); the error line itself is checked by `invoke`.
         let (r, _) = self.invoke(w, d, F::GetReal.typed(ty), pred, |api, c| unsafe {
-            match ty {
-                Ty::Real => (api.get_real)(
-                    c,
-                    vp,
-                    n,
-                    if value_null {
-                        core::ptr::null_mut()
-                    } else {
-                        reals.as_mut_ptr()
-                    },
-                ),
-                Ty::Integer => (api.get_integer)(
-                    c,
-                    vp,
-                    n,
-                    if value_null {
-                        core::ptr::null_mut()
-                    } else {
-                        ints.as_mut_ptr()
-                    },
-                ),
-                Ty::Boolean => (api.get_boolean)(
-                    c,
-                    vp,
-                    n,
-                    if value_null {
-                        core::ptr::null_mut()
-                    } else {
-                        ints.as_mut_ptr()
-                    },
-                ),
-                Ty::String => (api.get_string)(
-                    c,
-                    vp,
-                    n,
-                    if value_null {
-                        core::ptr::null_mut()
-                    } else {
-                        strs.as_mut_ptr()
-                    },
-                ),
+            match (api, ty) {
+                (Abi::V2(a), Ty::Real) => (a.get_real)(c, vp, nvr, rp),
+                (Abi::V2(a), Ty::Integer) => (a.get_integer)(c, vp, nvr, ip),
+                (Abi::V2(a), Ty::Boolean) => (a.get_boolean)(c, vp, nvr, ip),
+                (Abi::V2(a), Ty::String) => (a.get_string)(c, vp, nvr, sp),
+                (Abi::V3(a), Ty::Real) => (a.get_float64)(c, vp, nvr, rp, nv),
+                (Abi::V3(a), Ty::Integer) => (a.get_int32)(c, vp, nvr, ip, nv),
+                (Abi::V3(a), Ty::Boolean) => (a.get_boolean)(c, vp, nvr, bp, nv),
+                (Abi::V3(a), Ty::String) => (a.get_string)(c, vp, nvr, sp, nv),
             }
         });
+        let guards_intact = reals[nv..]
+            .iter()
+            .all(|x| x.to_bits() == 0x7ff4_0000_dead_beef)
+            && ints[nv..].iter().all(|x| *x == i32::MIN + 7)
+            && bytes[nv..].iter().all(|x| *x == 0xa5)
+            && strs[nv..].iter().all(|x| *x == GUARD_PTR);
+        if !guards_intact {
+            violation!(self, "a getter wrote past nValues = {nv}");
+        }
         if r != abi::OK || !matches!(d, Dest::Live(..)) {
             return (r, Vec::new());
         }
         let Dest::Live(w, s) = d else { unreachable!() };
-        let vrs = vrs.unwrap_or_default();
+        let vrs: Vec<u32> = rf.elems.iter().flatten().copied().collect();
         match ty {
             Ty::Real => {
-                reals.truncate(n);
+                reals.truncate(nv);
                 self.check_reals(w, s, &vrs, &reals);
                 return (r, reals);
             }
             Ty::Boolean => {
-                if let Some(b) = ints[..n].iter().find(|b| **b != 0 && **b != 1) {
-                    violation!(self, "fmi2GetBoolean returned {b}");
+                let bad = match self.std {
+                    Std::Fmi2 => ints[..nv].iter().find(|b| **b != 0 && **b != 1).copied(),
+                    Std::Fmi3 => bytes[..nv].iter().find(|b| **b > 1).map(|b| i32::from(*b)),
+                };
+                if let Some(b) = bad {
+                    violation!(self, "{} returned {b}", F::GetBoolean.name_in(self.std));
                 }
             }
             Ty::Integer => {
@@ -1350,13 +1542,13 @@ impl<'h> World<'h> {
                 }
             }
             Ty::String => {
-                for p in &strs[..n] {
+                for p in &strs[..nv] {
                     if p.is_null() {
-                        violation!(self, "fmi2GetString returned a NULL string with fmi2OK");
+                        violation!(self, "the string getter returned a NULL string with OK");
                     }
                     // SAFETY: the FMU returned a string it owns until the next call.
                     if unsafe { CStr::from_ptr(*p) }.to_str().is_err() {
-                        violation!(self, "fmi2GetString returned invalid UTF-8");
+                        violation!(self, "the string getter returned invalid UTF-8");
                     }
                 }
             }
@@ -1408,9 +1600,21 @@ impl<'h> World<'h> {
 
     /// A harness-side read (not counted, not a program call).
     fn read_real(&self, w: Which, s: usize, vr: u32) -> f64 {
-        let mut x = f64::NAN;
         let c = self.inst(w, s).c;
-        let r = unsafe { (self.h.fmu(w).api.get_real)(c, &vr, 1, &mut x) };
+        let fmu = self.h.fmu(w);
+        let (r, x) = match self.std {
+            Std::Fmi2 => {
+                let mut x = f64::NAN;
+                (unsafe { (fmu.api.get_real)(c, &vr, 1, &mut x) }, x)
+            }
+            // FMI 3.0 reads an element with its whole array.
+            Std::Fmi3 => {
+                let (var, k) = fmu.array_of(vr).expect("an element of a variable");
+                let mut xs = vec![f64::NAN; var.elements.len()];
+                let r = unsafe { (fmu.api3.get_float64)(c, &var.vr, 1, xs.as_mut_ptr(), xs.len()) };
+                (r, xs[k])
+            }
+        };
         if r != abi::OK {
             violation!(self, "reading vr {vr} returned {r}");
         }
@@ -1427,7 +1631,15 @@ impl<'h> World<'h> {
         }
     }
 
-    fn set(&mut self, w: Which, t: Target, v: &Vrs, values: &Values, value_null: bool) -> i32 {
+    fn set(
+        &mut self,
+        w: Which,
+        t: Target,
+        v: &Vrs,
+        values: &Values,
+        value_null: bool,
+        n_values: i16,
+    ) -> i32 {
         let ty = match values {
             Values::Reals(_) => Ty::Real,
             Values::Integers(_) => Ty::Integer,
@@ -1435,21 +1647,25 @@ impl<'h> World<'h> {
             Values::Strings(_) => Ty::String,
         };
         let d = self.dest(w, t);
-        let (vrs, n) = self.build_vrs(w, ty, v);
+        let rf = self.refs(w, ty, v);
+        let n = rf.elems.len();
+        let nv = self.count_values(&rf, n_values);
         let state = match d {
             Dest::Live(w, s) => self.inst(w, s).sh.m,
             _ => M::Instantiated,
         };
         let fmu = self.h.fmu(w);
-        let vr_at = |k: usize| vrs.as_ref().and_then(|x| x.get(k).copied());
         let cycle = |len: usize, k: usize| if len == 0 { 0 } else { k % len };
-        let mut valid = vrs.as_deref().is_none_or(|x| self.vrs_valid(w, ty, x))
-            && (n == 0 || (vrs.is_some() && !value_null));
+        let mut valid =
+            rf.ok && nv == n && (rf.nvr == 0 || rf.vrs.is_some()) && (nv == 0 || !value_null);
         let mut reals = Vec::new();
         let mut ints = Vec::new();
         let mut strings: Vec<Option<Vec<u8>>> = Vec::new();
-        for k in 0..n {
-            let var = vr_at(k).and_then(|vr| fmu.var(vr));
+        // One value per element, then as many more as a wrong `nValues` asks for (they are
+        // never an element's: the call must be refused).
+        for k in 0..n.max(nv) {
+            let vr = rf.elems.get(k).copied().flatten();
+            let var = vr.and_then(|vr| fmu.var(vr));
             if let Some(var) = var
                 && !oracle::settable(var, state)
             {
@@ -1458,20 +1674,25 @@ impl<'h> World<'h> {
             match values {
                 Values::Reals(xs) => {
                     let raw = xs.get(cycle(xs.len(), k)).copied().unwrap_or(0.0);
-                    let x = vr_at(k).map_or(raw, |vr| self.near_start(w, vr, raw));
+                    let x = vr.map_or(raw, |vr| self.near_start(w, vr, raw));
                     if !x.is_finite()
                         || var.is_some_and(|v| {
                             v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m)
                         })
                     {
-                        valid = false;
+                        valid &= k >= n;
                     }
                     reals.push(x);
                 }
                 Values::Integers(xs) | Values::Booleans(xs) => {
                     let x = xs.get(cycle(xs.len(), k)).copied().unwrap_or(0);
-                    if ty == Ty::Boolean && x != 0 && x != 1 {
-                        valid = false;
+                    // FMI 3.0 passes a Boolean as a byte: what a C master's cast makes of x.
+                    let b = match self.std {
+                        Std::Fmi2 => x,
+                        Std::Fmi3 => i32::from(x as u8),
+                    };
+                    if ty == Ty::Boolean && b != 0 && b != 1 {
+                        valid &= k >= n;
                     }
                     if ty == Ty::Integer
                         && var.is_some_and(|v| {
@@ -1486,14 +1707,23 @@ impl<'h> World<'h> {
                 Values::Strings(xs) => {
                     let s = xs.get(cycle(xs.len(), k)).cloned().unwrap_or(Str::Text(""));
                     if !self.str_ok(&s) {
-                        valid = false;
+                        valid &= k >= n;
                     }
                     strings.push(self.c_string(&s));
                 }
             }
         }
+        // The arrays hold exactly `nValues` values (a master that lies about a length is
+        // undefined behaviour in the master).
+        reals.truncate(nv);
+        ints.truncate(nv);
+        strings.truncate(nv);
+        let bytes: Vec<u8> = ints.iter().map(|x| *x as u8).collect();
         let pred = if valid { Pred::MustOk } else { Pred::MustError };
-        let vp = vrs.as_ref().map_or(core::ptr::null(), |x| x.as_ptr());
+        let (vp, nvr) = (
+            rf.vrs.as_ref().map_or(core::ptr::null(), |x| x.as_ptr()),
+            rf.nvr,
+        );
         let sptrs: Vec<*const c_char> = strings
             .iter()
             .map(|s| {
@@ -1507,48 +1737,23 @@ impl<'h> World<'h> {
             Ty::Boolean => F::SetBoolean,
             Ty::String => F::SetString,
         };
+        let input = |p: *const u8| if value_null { core::ptr::null() } else { p };
+        let (rp, ip, bp, sp) = (
+            input(reals.as_ptr().cast()).cast::<f64>(),
+            input(ints.as_ptr().cast()).cast::<i32>(),
+            input(bytes.as_ptr()),
+            input(sptrs.as_ptr().cast()).cast::<*const c_char>(),
+        );
         let (r, _) = self.invoke(w, d, f, pred, |api, c| unsafe {
-            match ty {
-                Ty::Real => (api.set_real)(
-                    c,
-                    vp,
-                    n,
-                    if value_null {
-                        core::ptr::null()
-                    } else {
-                        reals.as_ptr()
-                    },
-                ),
-                Ty::Integer => (api.set_integer)(
-                    c,
-                    vp,
-                    n,
-                    if value_null {
-                        core::ptr::null()
-                    } else {
-                        ints.as_ptr()
-                    },
-                ),
-                Ty::Boolean => (api.set_boolean)(
-                    c,
-                    vp,
-                    n,
-                    if value_null {
-                        core::ptr::null()
-                    } else {
-                        ints.as_ptr()
-                    },
-                ),
-                Ty::String => (api.set_string)(
-                    c,
-                    vp,
-                    n,
-                    if value_null {
-                        core::ptr::null()
-                    } else {
-                        sptrs.as_ptr()
-                    },
-                ),
+            match (api, ty) {
+                (Abi::V2(a), Ty::Real) => (a.set_real)(c, vp, nvr, rp),
+                (Abi::V2(a), Ty::Integer) => (a.set_integer)(c, vp, nvr, ip),
+                (Abi::V2(a), Ty::Boolean) => (a.set_boolean)(c, vp, nvr, ip),
+                (Abi::V2(a), Ty::String) => (a.set_string)(c, vp, nvr, sp),
+                (Abi::V3(a), Ty::Real) => (a.set_float64)(c, vp, nvr, rp, nv),
+                (Abi::V3(a), Ty::Integer) => (a.set_int32)(c, vp, nvr, ip, nv),
+                (Abi::V3(a), Ty::Boolean) => (a.set_boolean)(c, vp, nvr, bp, nv),
+                (Abi::V3(a), Ty::String) => (a.set_string)(c, vp, nvr, sp, nv),
             }
         });
         if r == abi::OK
@@ -1556,9 +1761,8 @@ impl<'h> World<'h> {
         {
             // Read back what was written (last write wins for duplicates).
             if ty == Ty::Real && n > 0 {
-                let vrs = vrs.unwrap_or_default();
                 let mut last: HashMap<u32, f64> = HashMap::new();
-                for (vr, x) in vrs.iter().zip(&reals) {
+                for (vr, x) in rf.elems.iter().flatten().zip(&reals) {
                     last.insert(*vr, *x);
                 }
                 for (vr, x) in last {
@@ -1584,7 +1788,17 @@ impl<'h> World<'h> {
         Some(self.read_real(w, s, vr))
     }
 
-    fn do_step(&mut self, w: Which, t: Target, t_kind: u8, t_offset: f64, h: f64, nsp: i32) -> i32 {
+    #[allow(clippy::too_many_arguments)]
+    fn do_step(
+        &mut self,
+        w: Which,
+        t: Target,
+        t_kind: u8,
+        t_offset: f64,
+        h: f64,
+        nsp: i32,
+        null_out: u8,
+    ) -> i32 {
         let d = self.dest(w, t);
         let (time, stop) = match d {
             Dest::Live(w, s) => (self.inst(w, s).sh.time, self.inst(w, s).sh.stop),
@@ -1600,11 +1814,46 @@ impl<'h> World<'h> {
         let end = tk + h;
         let bad = !(h.is_finite() && h > 0.0 && tk.is_finite())
             || (tk - time).abs() > tol
-            || stop.is_some_and(|st| end > st + oracle::time_tolerance(st));
+            || stop.is_some_and(|st| end > st + oracle::time_tolerance(st))
+            || null_out != 0;
         let pred = if bad { Pred::MustError } else { Pred::Any };
+        // fmi3DoStep's out-arguments: eventHandlingNeeded, terminateSimulation, earlyReturn
+        // (bytes, pre-set to a value the FMU must overwrite) and lastSuccessfulTime.
+        let mut flags = [0xa5u8; 3];
+        let mut last = f64::NAN;
+        let (fp, lp) = (flags.as_mut_ptr(), &mut last as *mut f64);
+        let out = |k: u8| {
+            if null_out == k {
+                core::ptr::null_mut()
+            } else {
+                unsafe { fp.add(k as usize - 1) }
+            }
+        };
         let (r, msgs) = self.invoke(w, d, F::DoStep, pred, |api, c| unsafe {
-            (api.do_step)(c, tk, h, nsp)
+            match api {
+                Abi::V2(a) => (a.do_step)(c, tk, h, nsp),
+                Abi::V3(a) => (a.do_step)(
+                    c,
+                    tk,
+                    h,
+                    nsp as u8,
+                    out(1),
+                    out(2),
+                    out(3),
+                    if null_out == 4 {
+                        core::ptr::null_mut()
+                    } else {
+                        lp
+                    },
+                ),
+            }
         });
+        if self.std == Std::Fmi3
+            && let Dest::Live(w, s) = d
+            && (r == abi::OK || r == abi::DISCARD)
+        {
+            self.check_step_outputs(w, s, r, flags, last, end);
+        }
         if let Dest::Live(w, s) = d {
             if r == abi::OK {
                 let sh = &mut self.inst_mut(w, s).sh;
@@ -1643,6 +1892,7 @@ impl<'h> World<'h> {
             return;
         };
         let m = self.inst(w, s).sh.m;
+        // FMI 3.0's fmi3EnterInitializationMode is the setup and the mode change in one.
         if self.setup(
             w,
             t,
@@ -1656,26 +1906,15 @@ impl<'h> World<'h> {
         {
             return;
         }
-        if self.lifecycle(w, t, 0) != abi::OK {
+        if self.std == Std::Fmi2 && self.lifecycle(w, t, 0) != abi::OK {
             return;
         }
         let params_vrs = &self.h.fmu(w).real_parameters;
         for (k, x) in params {
             let vr = params_vrs[*k as usize % params_vrs.len()];
-            let i = self
-                .h
-                .fmu(w)
-                .reals
-                .iter()
-                .position(|v| *v == vr)
-                .expect("real");
-            self.set(
-                w,
-                t,
-                &Vrs::List(vec![Pick::Valid(i as u16)]),
-                &Values::Reals(vec![*x]),
-                false,
-            );
+            let (picks, _) = self.picks_of(w, &[vr]);
+            // (FMI 3.0: an array parameter gets `x` in every element.)
+            self.set(w, t, &Vrs::List(picks), &Values::Reals(vec![*x]), false, 0);
         }
         self.lifecycle(w, t, 1);
     }
@@ -1683,22 +1922,23 @@ impl<'h> World<'h> {
     fn run_steps(&mut self, w: Which, t: Target, steps: u16, h: f64, drive: Drive, seed: u64) {
         let d = self.dest(w, t);
         let Dest::Live(w, s) = d else {
-            self.do_step(w, t, 0, 0.0, h, 1);
+            self.do_step(w, t, 0, 0.0, h, 1, 0);
             return;
         };
         let fmu = self.h.fmu(w);
-        let inputs: Vec<u32> = fmu.real_inputs.clone();
+        let (inputs_picks, inputs) = self.picks_of(w, &fmu.real_inputs);
         let outputs: Vec<u32> = fmu
             .vars
             .iter()
             .filter(|v| v.ty == VarType::Real && v.causality == fmi2_import::Causality::Output)
             .map(|v| v.vr)
             .collect();
+        let (outputs_picks, _) = self.picks_of(w, &outputs);
         let mut rng = Mix(seed);
         let mut src_bytes = [0u8; 64];
         for _ in 0..steps {
             if self.inst(w, s).sh.m != M::StepComplete {
-                self.do_step(w, t, 0, 0.0, h, 1);
+                self.do_step(w, t, 0, 0.0, h, 1, 0);
                 return;
             }
             let values: Vec<f64> = inputs
@@ -1732,20 +1972,39 @@ impl<'h> World<'h> {
                     }
                 })
                 .collect();
-            let all: Vec<Pick> = inputs
-                .iter()
-                .map(|vr| Pick::Valid(fmu.reals.iter().position(|v| v == vr).expect("real") as u16))
-                .collect();
-            self.set(w, t, &Vrs::List(all), &Values::Reals(values), false);
-            if self.do_step(w, t, 0, 0.0, h, 1) != abi::OK {
+            let all = Vrs::List(inputs_picks.clone());
+            self.set(w, t, &all, &Values::Reals(values), false, 0);
+            if self.do_step(w, t, 0, 0.0, h, 1, 0) != abi::OK {
                 return;
             }
-            let picks: Vec<Pick> = outputs
-                .iter()
-                .map(|vr| Pick::Valid(fmu.reals.iter().position(|v| v == vr).expect("real") as u16))
-                .collect();
-            self.get(w, t, Ty::Real, &Vrs::List(picks), false);
+            self.get(w, t, Ty::Real, &Vrs::List(outputs_picks.clone()), false, 0);
         }
+    }
+
+    /// The Real picks that reach the elements `vrs` (FMI 2.0 references, in order), and the
+    /// elements those picks stand for: the same list in FMI 2.0, each array whole (once) in
+    /// FMI 3.0.
+    fn picks_of(&self, w: Which, vrs: &[u32]) -> (Vec<Pick>, Vec<u32>) {
+        let fmu = self.h.fmu(w);
+        let (own, _) = self.vrs_of(w, Ty::Real);
+        let mut picks = Vec::new();
+        let mut elements = Vec::new();
+        for vr in vrs {
+            let reference = match self.std {
+                Std::Fmi2 => *vr,
+                Std::Fmi3 => fmu.array_of(*vr).expect("an element").0.vr,
+            };
+            if self.std == Std::Fmi3 && elements.contains(vr) {
+                continue;
+            }
+            let i = own.iter().position(|v| *v == reference).expect("a Real");
+            picks.push(Pick::Valid(i as u16));
+            match self.std {
+                Std::Fmi2 => elements.push(*vr),
+                Std::Fmi3 => elements.extend(&fmu.var3(reference).expect("a variable").elements),
+            }
+        }
+        (picks, elements)
     }
 
     fn get_state(&mut self, w: Which, t: Target, into: Handle, outer_null: bool) {
@@ -1764,7 +2023,7 @@ impl<'h> World<'h> {
             &mut p
         };
         let (r, _) = self.invoke(w, d, F::GetFMUstate, pred, |api, c| unsafe {
-            (api.get_fmu_state)(c, pp)
+            api.get_fmu_state(c, pp)
         });
         if r == abi::OK
             && let Dest::Live(w, s) = d
@@ -1788,10 +2047,10 @@ impl<'h> World<'h> {
 
     /// The bytes of a live handle of the instance (harness-side).
     fn serialize_handle(&self, w: Which, s: usize, p: State) -> Vec<u8> {
-        let api = &self.h.fmu(w).api;
+        let api = self.abi(w);
         let c = self.inst(w, s).c;
         let mut n = 0;
-        let r = unsafe { (api.serialized_fmu_state_size)(c, p, &mut n) };
+        let r = unsafe { api.serialized_fmu_state_size(c, p, &mut n) };
         if r != abi::OK {
             violation!(
                 self,
@@ -1799,7 +2058,7 @@ impl<'h> World<'h> {
             );
         }
         let mut b = vec![0u8; n];
-        let r = unsafe { (api.serialize_fmu_state)(c, p, b.as_mut_ptr() as *mut c_char, n) };
+        let r = unsafe { api.serialize_fmu_state(c, p, b.as_mut_ptr(), n) };
         if r != abi::OK {
             violation!(self, "fmi2SerializeFMUstate of a live state returned {r}");
         }
@@ -1819,7 +2078,7 @@ impl<'h> World<'h> {
             _ => None,
         };
         let (r, _) = self.invoke(w, d, F::SetFMUstate, pred, |api, c| unsafe {
-            (api.set_fmu_state)(c, p)
+            api.set_fmu_state(c, p)
         });
         if let Dest::Live(w, s) = d {
             if r == abi::OK {
@@ -1865,7 +2124,16 @@ impl<'h> World<'h> {
         let mut xs = vec![0.0; vrs.len()];
         let c = self.inst(w, s).c;
         let mark = self.inst(w, s).sink.len();
-        let r = unsafe { (fmu.api.get_real)(c, vrs.as_ptr(), vrs.len(), xs.as_mut_ptr()) };
+        let r = match self.std {
+            Std::Fmi2 => unsafe { (fmu.api.get_real)(c, vrs.as_ptr(), vrs.len(), xs.as_mut_ptr()) },
+            // Every Float64 variable in one call: the elements in the same order as `reals`.
+            Std::Fmi3 => {
+                let refs = &fmu.refs3[0];
+                unsafe {
+                    (fmu.api3.get_float64)(c, refs.as_ptr(), refs.len(), xs.as_mut_ptr(), xs.len())
+                }
+            }
+        };
         if r != abi::OK {
             violation!(
                 self,
@@ -1894,7 +2162,7 @@ impl<'h> World<'h> {
             &mut p
         };
         let (r, _) = self.invoke(w, d, F::FreeFMUstate, pred, |api, c| unsafe {
-            (api.free_fmu_state)(c, pp)
+            api.free_fmu_state(c, pp)
         });
         if r == abi::OK
             && let (Dest::Live(w, s), Some(i)) = (d, own)
@@ -1922,7 +2190,7 @@ impl<'h> World<'h> {
             &mut n
         };
         let (r, _) = self.invoke(w, d, F::SerializedFMUstateSize, pred, |api, c| unsafe {
-            (api.serialized_fmu_state_size)(c, p, np)
+            api.serialized_fmu_state_size(c, p, np)
         });
         if r == abi::OK
             && let (Dest::Live(w, s), Some(i)) = (d, own)
@@ -1950,7 +2218,7 @@ impl<'h> World<'h> {
         let bp = if null {
             core::ptr::null_mut()
         } else {
-            buf.as_mut_ptr() as *mut c_char
+            buf.as_mut_ptr()
         };
         let pred = if own.is_some() && !null && n >= len {
             Pred::MustOk
@@ -1958,7 +2226,7 @@ impl<'h> World<'h> {
             Pred::MustError
         };
         let (r, _) = self.invoke(w, d, F::SerializeFMUstate, pred, |api, c| unsafe {
-            (api.serialize_fmu_state)(c, p, bp, n)
+            api.serialize_fmu_state(c, p, bp, n)
         });
         if r == abi::OK
             && let (Dest::Live(w, s), Some(i)) = (d, own)
@@ -1992,16 +2260,14 @@ impl<'h> World<'h> {
         } else {
             Pred::MustError
         };
-        let bp = bytes
-            .as_ref()
-            .map_or(core::ptr::null(), |b| b.as_ptr() as *const c_char);
+        let bp = bytes.as_ref().map_or(core::ptr::null(), |b| b.as_ptr());
         let pp: *mut State = if outer_null {
             core::ptr::null_mut()
         } else {
             &mut p
         };
         let (r, _) = self.invoke(w, d, F::DeSerializeFMUstate, pred, |api, c| unsafe {
-            (api.de_serialize_fmu_state)(c, bp, n, pp)
+            api.deserialize_fmu_state(c, bp, n, pp)
         });
         if r == abi::OK
             && let Dest::Live(w, s) = d
@@ -2052,6 +2318,7 @@ impl<'h> World<'h> {
             }
         };
         let (r, _) = self.invoke(w, d, f, pred, |api, c| unsafe {
+            let api = api.v2();
             match f {
                 F::GetStatus => (api.get_status)(c, kind, vp as *mut c_int),
                 F::GetRealStatus => (api.get_real_status)(c, kind, vp as *mut f64),
@@ -2081,6 +2348,7 @@ impl<'h> World<'h> {
         ][k as usize % 3];
         let junk = self.scratch.as_mut_ptr();
         self.invoke(w, d, f, Pred::MustError, |api, c| unsafe {
+            let api = api.v2();
             match f {
                 F::GetDirectionalDerivative => (api.get_directional_derivative)(
                     c,
@@ -2129,7 +2397,7 @@ impl Drop for World<'_> {
         for w in Which::BOTH {
             for s in 0..SLOTS as usize {
                 if let Some(i) = self.slots[idx(w)][s].take() {
-                    unsafe { (self.h.fmu(w).api.free_instance)(i.c) };
+                    unsafe { self.abi(w).free_instance(i.c) };
                 }
             }
         }
