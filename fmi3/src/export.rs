@@ -159,404 +159,27 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3Reset(c: fmi3Instance) -> fmi3Status {
                 unsafe { f::reset::<__M>(c) }
             }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetFloat64(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Float64,
-                nValues: usize,
-            ) -> fmi3Status {
-                unsafe { f::get_float64::<__M>(c, __layout(), vr, nvr, values, nValues) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetFloat64(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Float64,
-                nValues: usize,
-            ) -> fmi3Status {
-                unsafe { f::set_float64::<__M>(c, __layout(), vr, nvr, values, nValues) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetInt32(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int32,
-                nValues: usize,
-            ) -> fmi3Status {
-                unsafe { f::get_int32::<__M>(c, __layout(), vr, nvr, values, nValues) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetInt32(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int32,
-                nValues: usize,
-            ) -> fmi3Status {
-                unsafe { f::set_int32::<__M>(c, __layout(), vr, nvr, values, nValues) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetBoolean(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Boolean,
-                nValues: usize,
-            ) -> fmi3Status {
-                unsafe { f::get_boolean::<__M>(c, __layout(), vr, nvr, values, nValues) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetBoolean(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3BooleanIn,
-                nValues: usize,
-            ) -> fmi3Status {
-                unsafe { f::set_boolean::<__M>(c, __layout(), vr, nvr, values, nValues) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetString(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3String,
-                nValues: usize,
-            ) -> fmi3Status {
-                unsafe { f::get_string::<__M>(c, __layout(), vr, nvr, values, nValues) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetString(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3String,
-                nValues: usize,
-            ) -> fmi3Status {
-                unsafe { f::set_string::<__M>(c, __layout(), vr, nvr, values, nValues) }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetFloat32(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *mut fmi3Float32,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetFloat32",
-                        "Float32",
-                        false,
-                        vr,
-                        nvr,
-                    )
+            // The typed getters and setters: one line per type (`typed_access!`).
+            $crate::typed_access! {
+                served {
+                    fmi3GetFloat64 => get_float64(*mut fmi3Float64),
+                    fmi3SetFloat64 => set_float64(*const fmi3Float64),
+                    fmi3GetInt32 => get_int32(*mut fmi3Int32),
+                    fmi3SetInt32 => set_int32(*const fmi3Int32),
+                    fmi3GetBoolean => get_boolean(*mut fmi3Boolean),
+                    fmi3SetBoolean => set_boolean(*const fmi3BooleanIn),
+                    fmi3GetString => get_string(*mut fmi3String),
+                    fmi3SetString => set_string(*const fmi3String),
                 }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetFloat32(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *const fmi3Float32,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetFloat32",
-                        "Float32",
-                        true,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetInt8(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *mut fmi3Int8,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetInt8",
-                        "Int8",
-                        false,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetInt8(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *const fmi3Int8,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetInt8",
-                        "Int8",
-                        true,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetUInt8(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *mut fmi3UInt8,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetUInt8",
-                        "UInt8",
-                        false,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetUInt8(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *const fmi3UInt8,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetUInt8",
-                        "UInt8",
-                        true,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetInt16(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *mut fmi3Int16,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetInt16",
-                        "Int16",
-                        false,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetInt16(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *const fmi3Int16,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetInt16",
-                        "Int16",
-                        true,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetUInt16(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *mut fmi3UInt16,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetUInt16",
-                        "UInt16",
-                        false,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetUInt16(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *const fmi3UInt16,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetUInt16",
-                        "UInt16",
-                        true,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetUInt32(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *mut fmi3UInt32,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetUInt32",
-                        "UInt32",
-                        false,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetUInt32(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *const fmi3UInt32,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetUInt32",
-                        "UInt32",
-                        true,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetInt64(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *mut fmi3Int64,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetInt64",
-                        "Int64",
-                        false,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetInt64(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *const fmi3Int64,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetInt64",
-                        "Int64",
-                        true,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3GetUInt64(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *mut fmi3UInt64,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetUInt64",
-                        "UInt64",
-                        false,
-                        vr,
-                        nvr,
-                    )
-                }
-            }
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn fmi3SetUInt64(
-                c: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                _values: *const fmi3UInt64,
-                _nValues: usize,
-            ) -> fmi3Status {
-                unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetUInt64",
-                        "UInt64",
-                        true,
-                        vr,
-                        nvr,
-                    )
+                none {
+                    "Float32": fmi3GetFloat32(*mut fmi3Float32), fmi3SetFloat32(*const fmi3Float32);
+                    "Int8": fmi3GetInt8(*mut fmi3Int8), fmi3SetInt8(*const fmi3Int8);
+                    "UInt8": fmi3GetUInt8(*mut fmi3UInt8), fmi3SetUInt8(*const fmi3UInt8);
+                    "Int16": fmi3GetInt16(*mut fmi3Int16), fmi3SetInt16(*const fmi3Int16);
+                    "UInt16": fmi3GetUInt16(*mut fmi3UInt16), fmi3SetUInt16(*const fmi3UInt16);
+                    "UInt32": fmi3GetUInt32(*mut fmi3UInt32), fmi3SetUInt32(*const fmi3UInt32);
+                    "Int64": fmi3GetInt64(*mut fmi3Int64), fmi3SetInt64(*const fmi3Int64);
+                    "UInt64": fmi3GetUInt64(*mut fmi3UInt64), fmi3SetUInt64(*const fmi3UInt64);
                 }
             }
             #[unsafe(no_mangle)]
@@ -566,7 +189,7 @@ macro_rules! export_fmi3 {
                 nvr: usize,
                 _valueSizes: *mut usize,
                 _values: *mut fmi3Binary,
-                _nValues: usize,
+                nValues: usize,
             ) -> fmi3Status {
                 unsafe {
                     f::no_variables_of_type::<__M>(
@@ -577,6 +200,7 @@ macro_rules! export_fmi3 {
                         false,
                         vr,
                         nvr,
+                        Some(nValues),
                     )
                 }
             }
@@ -587,7 +211,7 @@ macro_rules! export_fmi3 {
                 nvr: usize,
                 _valueSizes: *const usize,
                 _values: *const fmi3Binary,
-                _nValues: usize,
+                nValues: usize,
             ) -> fmi3Status {
                 unsafe {
                     f::no_variables_of_type::<__M>(
@@ -598,6 +222,7 @@ macro_rules! export_fmi3 {
                         true,
                         vr,
                         nvr,
+                        Some(nValues),
                     )
                 }
             }
@@ -617,6 +242,7 @@ macro_rules! export_fmi3 {
                         false,
                         vr,
                         nvr,
+                        None,
                     )
                 }
             }
@@ -636,6 +262,7 @@ macro_rules! export_fmi3 {
                         true,
                         vr,
                         nvr,
+                        None,
                     )
                 }
             }
@@ -1094,3 +721,57 @@ pub const EXPORTED_FUNCTIONS: [&str; 75] = [
     "fmi3GetNumberOfContinuousStates",
     "fmi3ActivateModelPartition",
 ];
+
+/// The typed getters and setters inside [`export_fmi3!`](crate::export_fmi3), one pair per
+/// line: `served` types forward to the [`crate::ffi`] body of that name (which the shared core
+/// serves), `none` types — this FMU has no variables of them — to
+/// [`crate::ffi::no_variables_of_type`]. Expands in the export module, so `__M`, `__layout`,
+/// `f` and `VR` are the ones [`export_fmi3!`](crate::export_fmi3) defines there.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! typed_access {
+    (
+        served { $($name:ident => $body:ident($ty:ty),)* }
+        none { $($xml:literal: $get:ident($gty:ty), $set:ident($sty:ty);)* }
+    ) => {
+        $(
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $name(
+                c: fmi3Instance,
+                vr: VR,
+                nvr: usize,
+                values: $ty,
+                nValues: usize,
+            ) -> fmi3Status {
+                unsafe { f::$body::<__M>(c, __layout(), vr, nvr, values, nValues) }
+            }
+        )*
+        $(
+            $crate::typed_access!(@none $xml, $get, $gty, false);
+            $crate::typed_access!(@none $xml, $set, $sty, true);
+        )*
+    };
+    (@none $xml:literal, $name:ident, $ty:ty, $setter:expr) => {
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(
+            c: fmi3Instance,
+            vr: VR,
+            nvr: usize,
+            _values: $ty,
+            nValues: usize,
+        ) -> fmi3Status {
+            unsafe {
+                f::no_variables_of_type::<__M>(
+                    c,
+                    __layout(),
+                    stringify!($name),
+                    $xml,
+                    $setter,
+                    vr,
+                    nvr,
+                    Some(nValues),
+                )
+            }
+        }
+    };
+}

@@ -447,10 +447,11 @@ pub unsafe fn set_string<M: CoSimModel>(
 
 /// A getter or setter of a type this FMU has no variables of (Float32, Int8, …, Binary,
 /// Clock): every reference is an error naming the variable it is, or unknown; an empty call
-/// is fmi3OK.
+/// is fmi3OK when its `nValues` (None for the clock functions, which have none) is 0.
 ///
 /// # Safety
 /// FMI 3.0 pointer contract.
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn no_variables_of_type<M: CoSimModel>(
     c: fmi3Instance,
     l: LayoutRef,
@@ -459,12 +460,17 @@ pub unsafe fn no_variables_of_type<M: CoSimModel>(
     setter: bool,
     vr: *const fmi3ValueReference,
     nvr: usize,
+    n_values: Option<usize>,
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, fname, if setter { mask::SET } else { mask::GET }, |_| {
             let l = layout(l)?;
             let vrs = slice(vr, nvr, "valueReferences")?;
             match vrs.first() {
+                None if n_values.is_some_and(|n| n != 0) => Err(Fail::Arg(format!(
+                    "nValues = {}, but the 0 value references hold 0 values",
+                    n_values.unwrap_or(0)
+                ))),
                 None => Ok(fmi2Status::OK),
                 Some(&vr) => {
                     let v = l.get(vr).map_err(Fail::Arg)?;

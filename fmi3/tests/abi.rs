@@ -288,9 +288,32 @@ fn unsupported_functions_and_types_are_logged_errors() {
             false,
             [200u32].as_ptr(),
             1,
+            Some(1),
         );
         assert_eq!(s, fmi3Status::Error);
         assert!(take_log(7).contains("\"x\" of type Float64, not Float32"));
+        // No reference: fmi3OK with nValues = 0, an error naming it with any other count.
+        for (n_values, want) in [
+            (Some(0), fmi3Status::OK),
+            (None, fmi3Status::OK),
+            (Some(3), fmi3Status::Error),
+        ] {
+            let s = f::no_variables_of_type::<Decay>(
+                c,
+                layout(),
+                "fmi3SetInt8",
+                "Int8",
+                true,
+                core::ptr::null(),
+                0,
+                n_values,
+            );
+            assert_eq!(s, want, "nValues {n_values:?}");
+        }
+        assert!(
+            take_log(7)
+                .contains("fmi3SetInt8: nValues = 3, but the 0 value references hold 0 values")
+        );
         // An FMI 3.0 instance is not an FMI 2.0 one: the fmi2 functions refuse it, unlogged.
         assert_eq!(
             fmi2::ffi::terminate::<Decay>(c),

@@ -59,26 +59,7 @@ impl<'a> Loop<'a> {
     /// Both instances initialised: the plant with `scenario`'s parameters plus `plant_extra`
     /// (set after them, so they override), the controller with its defaults and
     /// `controller` as its code.
-    pub fn new(
-        plant: &'a Loaded,
-        ftc: &'a Loaded,
-        name: &str,
-        scenario: Scenario,
-        plant_extra: &[(&str, f64)],
-        controller: i32,
-    ) -> Result<Self, String> {
-        Self::new_in(
-            plant,
-            ftc,
-            name,
-            scenario,
-            plant_extra,
-            controller,
-            Std::Fmi2,
-        )
-    }
-
-    /// As [`Loop::new`], both instances driven through the `std` ABI.
+    /// Both driven through the `std` ABI of their binaries.
     pub fn new_in(
         plant: &'a Loaded,
         ftc: &'a Loaded,

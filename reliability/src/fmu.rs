@@ -5,6 +5,7 @@
 
 use crate::abi::Api;
 use crate::binaries::{self, Which};
+use crate::fuzz::Std;
 use fmi2_import::{Causality, Initial, ModelDescription, VarType, Variability, VariableKind};
 
 /// What the harness needs of one variable.
@@ -60,6 +61,107 @@ pub fn group_fmi3(vars: &[Var]) -> Vec<Var3> {
         }
     }
     out
+}
+
+/// The ABI of one binary a call goes through.
+#[derive(Copy, Clone)]
+pub enum Abi<'a> {
+    V2(&'a crate::abi::Api),
+    V3(&'a fmi_abi::fmi3::Functions),
+}
+
+/// The functions whose crate::abi::C signature is the same in both standards (up to `char` vs `uint8_t`
+/// buffers), called through either.
+macro_rules! same_in_both {
+    ($($name:ident / $v2:ident ($($a:ident: $t:ty),*) $(-> $r:ty)?;)*) => {
+        #[allow(clippy::unnecessary_cast)]
+        impl Abi<'_> {
+            $(
+                /// # Safety
+                /// The FMI pointer contract of the function.
+                pub unsafe fn $name(self, c: crate::abi::C $(, $a: $t)*) $(-> $r)? {
+                    unsafe {
+                        match self {
+                            Abi::V2(x) => (x.$v2)(c $(, $a as _)*),
+                            Abi::V3(x) => (x.$name)(c $(, $a as _)*),
+                        }
+                    }
+                }
+            )*
+        }
+    };
+}
+
+same_in_both! {
+    get_fmu_state / get_fmu_state (s: *mut crate::abi::State) -> i32;
+    free_fmu_state / free_fmu_state (s: *mut crate::abi::State) -> i32;
+    serialized_fmu_state_size / serialized_fmu_state_size (s: crate::abi::State, n: *mut usize) -> i32;
+    serialize_fmu_state / serialize_fmu_state (s: crate::abi::State, b: *mut u8, n: usize) -> i32;
+    deserialize_fmu_state / de_serialize_fmu_state (b: *const u8, n: usize, s: *mut crate::abi::State) -> i32;
+}
+
+impl<'a> Abi<'a> {
+    /// The FMI 2.0 table, for the functions FMI 3.0 does not have.
+    pub fn v2(self) -> &'a crate::abi::Api {
+        match self {
+            Abi::V2(a) => a,
+            Abi::V3(_) => panic!("an FMI 2.0-only function called in an FMI 3.0 program"),
+        }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn free_instance(self, c: crate::abi::C) {
+        match self {
+            Abi::V2(a) => unsafe { (a.free_instance)(c) },
+            Abi::V3(a) => unsafe { (a.free_instance)(c) },
+        }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn set_fmu_state(self, c: crate::abi::C, s: crate::abi::State) -> i32 {
+        match self {
+            Abi::V2(a) => unsafe { (a.set_fmu_state)(c, s) },
+            Abi::V3(a) => unsafe { (a.set_fmu_state)(c, s) },
+        }
+    }
+    /// The functions that take only the instance: 0 exit initialization, 1 terminate, 2 reset.
+    ///
+    /// # Safety
+    /// `c` NULL or a live instance.
+    ///
+    /// (The three are one array per table, so one dispatch serves them.)
+    unsafe fn instance_only(self, c: crate::abi::C, k: u8) -> i32 {
+        let (f2, f3) = match self {
+            Abi::V2(a) => (
+                Some([a.exit_initialization_mode, a.terminate, a.reset]),
+                None,
+            ),
+            Abi::V3(a) => (
+                None,
+                Some([a.exit_initialization_mode, a.terminate, a.reset]),
+            ),
+        };
+        match (f2, f3) {
+            (Some(f), _) => unsafe { f[k as usize](c) },
+            (_, Some(f)) => unsafe { f[k as usize](c) },
+            _ => unreachable!(),
+        }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn exit_initialization_mode(self, c: crate::abi::C) -> i32 {
+        unsafe { self.instance_only(c, 0) }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn terminate(self, c: crate::abi::C) -> i32 {
+        unsafe { self.instance_only(c, 1) }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn reset(self, c: crate::abi::C) -> i32 {
+        unsafe { self.instance_only(c, 2) }
+    }
 }
 
 /// A loaded FMU binary.
@@ -198,6 +300,14 @@ impl Loaded {
             .binary_search_by_key(&vr, |v| v.vr)
             .ok()
             .map(|i| &self.vars[i])
+    }
+
+    /// The function table of `std`.
+    pub fn abi(&self, std: Std) -> Abi<'_> {
+        match std {
+            Std::Fmi2 => Abi::V2(&self.api),
+            Std::Fmi3 => Abi::V3(&self.api3),
+        }
     }
 
     /// The FMI 3.0 variable whose value reference is `vr` (not an element's).

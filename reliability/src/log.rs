@@ -78,20 +78,36 @@ pub unsafe extern "C" fn reliability_record_log(
     format: *const c_char,
     formatted: *const c_char,
 ) {
+    // SAFETY: per the contract; the harness keeps the sink alive while the FMU may log.
+    unsafe { file(env, instance, status, category, format, formatted) }
+}
+
+/// File one message into the sink `env` (NULL: dropped).
+///
+/// # Safety
+/// `env` NULL or a live [`Sink`]; the strings NULL or valid.
+unsafe fn file(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    format: *const c_char,
+    message: *const c_char,
+) {
     let s = |p: *const c_char| {
         (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
     };
     if env.is_null() {
         return;
     }
-    // SAFETY: per the contract; the harness keeps the sink alive while the FMU may log.
+    // SAFETY: per the contract.
     let sink = unsafe { &*(env as *const Sink) };
     sink.entries.borrow_mut().push(Entry {
         instance: s(instance).unwrap_or_default(),
         status,
         category: s(category).unwrap_or_default(),
         format: s(format),
-        message: s(formatted).unwrap_or_default(),
+        message: s(message).unwrap_or_default(),
     });
 }
 
@@ -119,19 +135,15 @@ pub unsafe extern "C" fn fmi3_log_message(
     category: *const c_char,
     message: *const c_char,
 ) {
-    let s = |p: *const c_char| {
-        (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
-    };
-    if env.is_null() {
-        return;
-    }
     // SAFETY: per the contract.
-    let sink = unsafe { &*(env as *const Sink) };
-    sink.entries.borrow_mut().push(Entry {
-        instance: String::new(),
-        status,
-        category: s(category).unwrap_or_default(),
-        format: None,
-        message: s(message).unwrap_or_default(),
-    });
+    unsafe {
+        file(
+            env,
+            core::ptr::null(),
+            status,
+            category,
+            core::ptr::null(),
+            message,
+        )
+    }
 }

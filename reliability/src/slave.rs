@@ -12,7 +12,6 @@ use crate::abi::{self, C};
 use crate::fmu::Loaded;
 use crate::fuzz::Std;
 use crate::log::{self, Entry, Sink};
-use core::ffi::c_char;
 use fmi2::types::fmi2CallbackFunctions;
 use std::ffi::CString;
 
@@ -158,12 +157,7 @@ impl<'a> Slave<'a> {
             let r = self.set_integer(self.fmu.vr(name), *x);
             self.check(&format!("set Integer {name} = {x}"), r)?;
         }
-        let r = unsafe {
-            match self.std {
-                Std::Fmi2 => (self.fmu.api.exit_initialization_mode)(self.c),
-                Std::Fmi3 => (self.fmu.api3.exit_initialization_mode)(self.c),
-            }
-        };
+        let r = unsafe { self.fmu.abi(self.std).exit_initialization_mode(self.c) };
         self.check("ExitInitializationMode", r)?;
         self.time = start;
         self.last_successful = start;
@@ -222,15 +216,7 @@ impl<'a> Slave<'a> {
             let k = place.unwrap_or_else(|| panic!("vr {vr} is no FMI 3.0 element"));
             values[k] = *x;
         }
-        unsafe {
-            (self.fmu.api3.set_float64)(
-                self.c,
-                refs.as_ptr(),
-                refs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        }
+        self.arrays_call(&refs, &mut values, true)
     }
 
     pub fn get_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> i32 {
@@ -276,15 +262,20 @@ impl<'a> Slave<'a> {
     }
 
     fn read_arrays(&mut self, refs: &[u32], values: &mut [f64]) -> i32 {
-        // SAFETY: `values` holds the arrays' total size.
+        self.arrays_call(refs, values, false)
+    }
+
+    /// fmi3GetFloat64 (`set` false) or fmi3SetFloat64 of the whole arrays `refs`.
+    fn arrays_call(&mut self, refs: &[u32], values: &mut [f64], set: bool) -> i32 {
+        let a = &self.fmu.api3;
+        let (r, n, p, nv) = (refs.as_ptr(), refs.len(), values.as_mut_ptr(), values.len());
+        // SAFETY: `self.c` is live; `values` holds the arrays' total size.
         unsafe {
-            (self.fmu.api3.get_float64)(
-                self.c,
-                refs.as_ptr(),
-                refs.len(),
-                values.as_mut_ptr(),
-                values.len(),
-            )
+            if set {
+                (a.set_float64)(self.c, r, n, p, nv)
+            } else {
+                (a.get_float64)(self.c, r, n, p, nv)
+            }
         }
     }
 
@@ -349,44 +340,20 @@ impl<'a> Slave<'a> {
 
     /// The serialized FMUstate (get, serialize, free).
     pub fn state_bytes(&mut self) -> Result<Vec<u8>, String> {
-        if self.std == Std::Fmi3 {
-            return self.state_bytes3();
-        }
-        let api = &self.fmu.api;
+        let api = self.fmu.abi(self.std);
         let mut s = core::ptr::null_mut();
-        self.check("fmi2GetFMUstate", unsafe {
-            (api.get_fmu_state)(self.c, &mut s)
-        })?;
+        // SAFETY (all four): `self.c` is live; the pointers are valid locals.
+        self.check("GetFMUState", unsafe { api.get_fmu_state(self.c, &mut s) })?;
         let mut n = 0;
-        self.check("fmi2SerializedFMUstateSize", unsafe {
-            (api.serialized_fmu_state_size)(self.c, s, &mut n)
+        self.check("SerializedFMUStateSize", unsafe {
+            api.serialized_fmu_state_size(self.c, s, &mut n)
         })?;
         let mut b = vec![0u8; n];
-        self.check("fmi2SerializeFMUstate", unsafe {
-            (api.serialize_fmu_state)(self.c, s, b.as_mut_ptr() as *mut c_char, n)
+        self.check("SerializeFMUState", unsafe {
+            api.serialize_fmu_state(self.c, s, b.as_mut_ptr(), n)
         })?;
-        self.check("fmi2FreeFMUstate", unsafe {
-            (api.free_fmu_state)(self.c, &mut s)
-        })?;
-        Ok(b)
-    }
-
-    fn state_bytes3(&mut self) -> Result<Vec<u8>, String> {
-        let api = &self.fmu.api3;
-        let mut s = core::ptr::null_mut();
-        self.check("fmi3GetFMUState", unsafe {
-            (api.get_fmu_state)(self.c, &mut s)
-        })?;
-        let mut n = 0;
-        self.check("fmi3SerializedFMUStateSize", unsafe {
-            (api.serialized_fmu_state_size)(self.c, s, &mut n)
-        })?;
-        let mut b = vec![0u8; n];
-        self.check("fmi3SerializeFMUState", unsafe {
-            (api.serialize_fmu_state)(self.c, s, b.as_mut_ptr(), n)
-        })?;
-        self.check("fmi3FreeFMUState", unsafe {
-            (api.free_fmu_state)(self.c, &mut s)
+        self.check("FreeFMUState", unsafe {
+            api.free_fmu_state(self.c, &mut s)
         })?;
         Ok(b)
     }
@@ -400,9 +367,6 @@ impl<'a> Slave<'a> {
 impl Drop for Slave<'_> {
     fn drop(&mut self) {
         // SAFETY: live, not used again.
-        match self.std {
-            Std::Fmi2 => unsafe { (self.fmu.api.free_instance)(self.c) },
-            Std::Fmi3 => unsafe { (self.fmu.api3.free_instance)(self.c) },
-        }
+        unsafe { self.fmu.abi(self.std).free_instance(self.c) }
     }
 }

@@ -134,25 +134,15 @@ fn fixed_array_parameters_are_set_only_in_instantiated_and_initialization_mode()
     // Instantiated and Initialization Mode: allowed (FMI 3.0 §2.3.2, §2.3.3; initial = exact).
     // The value set is each array's own start (so the run below stays the default one).
     let start = |v: &Var3| fmu.var(v.vr).and_then(|e| e.start).unwrap_or(0.0);
-    for v in &params {
-        assert_eq!(
-            set(v, start(v)),
-            abi::OK,
-            "{} in Instantiated: {}",
-            v.name,
-            last_error(&s)
-        );
-    }
-    let r = unsafe { (fmu.api3.enter_initialization_mode)(c, 0, 0.0, 0.0, 0, 0.0) };
-    assert_eq!(r, abi::OK);
-    for v in &params {
-        assert_eq!(
-            set(v, start(v)),
-            abi::OK,
-            "{} in Initialization Mode: {}",
-            v.name,
-            last_error(&s)
-        );
+    for state in ["Instantiated", "Initialization Mode"] {
+        if state == "Initialization Mode" {
+            let r = unsafe { (fmu.api3.enter_initialization_mode)(c, 0, 0.0, 0.0, 0, 0.0) };
+            assert_eq!(r, abi::OK);
+        }
+        for v in &params {
+            let r = set(v, start(v));
+            assert_eq!(r, abi::OK, "{} in {state}: {}", v.name, last_error(&s));
+        }
     }
     assert_eq!(unsafe { (fmu.api3.exit_initialization_mode)(c) }, abi::OK);
     // Step Mode and Terminated: refused (Step Mode sets inputs and tunable parameters only,

@@ -54,6 +54,12 @@ enum End {
     Stopped { status: i32, t: f64, reason: String },
 }
 
+/// An FMI 3.0 message in FMI 2.0's words: its function and state names.
+fn fmi2_words(m: &str) -> String {
+    m.replace("Step Mode after fmi3Discard", "stepFailed")
+        .replace("fmi3", "fmi2")
+}
+
 impl End {
     /// The same end with the FMI 3.0 function names of its reason as FMI 2.0's (the one
     /// thing an FMI 3.0 run may say differently).
@@ -63,7 +69,7 @@ impl End {
             End::Stopped { status, t, reason } => End::Stopped {
                 status: *status,
                 t: *t,
-                reason: reason.replace("fmi3", "fmi2"),
+                reason: fmi2_words(reason),
             },
         }
     }
@@ -337,7 +343,7 @@ fn closed_loop_case(scenario: Scenario, controller: i32, seconds: f64) -> (Strin
     let fmi3 = closed_loop_case_in(Std::Fmi3, scenario, controller, seconds);
     assert_eq!(
         (
-            &fmi3.0.replace("fmi3", "fmi2"),
+            &fmi2_words(&fmi3.0),
             fmi3.1.to_bits(),
             fmi3.2.to_bits(),
             fmi3.3

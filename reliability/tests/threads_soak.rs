@@ -3,6 +3,7 @@
 use reliability::binaries::Which;
 use reliability::closed_loop::Loop;
 use reliability::fmu::Loaded;
+use reliability::fuzz::Std;
 use sim::Scenario;
 use std::process::Command;
 use std::sync::Barrier;
@@ -17,8 +18,16 @@ fn loaded(which: Which) -> Loaded {
 
 /// The digest of every step's outputs of one closed loop with controller `code`.
 fn run(plant: &Loaded, ftc: &Loaded, name: &str, code: i32, barrier: Option<&Barrier>) -> [u8; 32] {
-    let mut l = Loop::new(plant, ftc, name, Scenario::ActuatorSensor, &[], code)
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let mut l = Loop::new_in(
+        plant,
+        ftc,
+        name,
+        Scenario::ActuatorSensor,
+        &[],
+        code,
+        Std::Fmi2,
+    )
+    .unwrap_or_else(|e| panic!("{name}: {e}"));
     // All threads start stepping together, so their steps interleave.
     if let Some(b) = barrier {
         b.wait();

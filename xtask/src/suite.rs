@@ -50,6 +50,29 @@ fn is_summary(line: &str) -> bool {
     line.starts_with("test result:") || (counts && timed)
 }
 
+/// A seeded fuzz-campaign run through the `std` ABI (`fmi2` | `fmi3`).
+fn fuzz_smoke(cargo: &str, std: &str, seed: &str, programs: &str) -> Command {
+    let mut c = Command::new(cargo);
+    c.args([
+        "run",
+        "--quiet",
+        "-p",
+        "reliability",
+        "--bin",
+        "fuzz-campaign",
+        "--",
+        "--std",
+        std,
+        "--seed",
+        seed,
+        "--programs",
+        programs,
+        "--seconds",
+        FUZZ_SMOKE_CAP_SECONDS,
+    ]);
+    c
+}
+
 /// fuzz-campaign's figures line, its time-cap notice and its violations.
 fn is_fuzz_figure(line: &str) -> bool {
     line.starts_with("fuzz figures:")
@@ -133,43 +156,13 @@ pub fn run(root: &Path) -> Result<()> {
     // machine within the two minutes the issue allows.
     stage(
         "fuzz smoke",
-        Command::new(&cargo).args([
-            "run",
-            "--quiet",
-            "-p",
-            "reliability",
-            "--bin",
-            "fuzz-campaign",
-            "--",
-            "--seed",
-            FUZZ_SMOKE_SEED,
-            "--programs",
-            FUZZ_SMOKE_PROGRAMS,
-            "--seconds",
-            FUZZ_SMOKE_CAP_SECONDS,
-        ]),
+        &mut fuzz_smoke(&cargo, "fmi2", FUZZ_SMOKE_SEED, FUZZ_SMOKE_PROGRAMS),
         is_fuzz_figure,
     )?;
     // The FMI 3.0 smoke run (docs/reliability.md, "FMI 3.0"): the FMI 3.0 oracle and ABI.
     stage(
         "fuzz smoke (FMI 3.0)",
-        Command::new(&cargo).args([
-            "run",
-            "--quiet",
-            "-p",
-            "reliability",
-            "--bin",
-            "fuzz-campaign",
-            "--",
-            "--std",
-            "fmi3",
-            "--seed",
-            FUZZ3_SMOKE_SEED,
-            "--programs",
-            FUZZ3_SMOKE_PROGRAMS,
-            "--seconds",
-            FUZZ_SMOKE_CAP_SECONDS,
-        ]),
+        &mut fuzz_smoke(&cargo, "fmi3", FUZZ3_SMOKE_SEED, FUZZ3_SMOKE_PROGRAMS),
         is_fuzz_figure,
     )?;
     // The win64 binaries under Wine against the linux64 ones (docs/fmi.md, "Platforms").

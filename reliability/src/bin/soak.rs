@@ -16,6 +16,7 @@ use clap::Parser;
 use reliability::binaries::Which;
 use reliability::closed_loop::Loop;
 use reliability::fmu::Loaded;
+use reliability::fuzz::Std;
 use sim::Scenario;
 use std::time::Instant;
 
@@ -92,7 +93,15 @@ fn main() {
     println!("plant: {}", plant.api.path.display());
     println!("controller: {}", ftc.api.path.display());
     let envelope = ftc::gains::Gains::bundled().envelope;
-    let mut l = match Loop::new(&plant, &ftc, "soak", a.scenario, &[], a.controller) {
+    let mut l = match Loop::new_in(
+        &plant,
+        &ftc,
+        "soak",
+        a.scenario,
+        &[],
+        a.controller,
+        Std::Fmi2,
+    ) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");

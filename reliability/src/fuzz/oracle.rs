@@ -111,6 +111,32 @@ pub enum F {
     SetClock,
 }
 
+/// The FMI 3.0 functions without an FMI 2.0 counterpart that the fuzzer calls: all refused by
+/// these FMUs (docs/fmi.md, "FMI 3.0"); the getters and setters of types they have no
+/// variables of refuse every reference and accept an empty call.
+pub const FMI3_ONLY: [F; 20] = [
+    F::EnterEventMode,
+    F::EnterStepMode,
+    F::EnterConfigurationMode,
+    F::ExitConfigurationMode,
+    F::EvaluateDiscreteStates,
+    F::UpdateDiscreteStates,
+    F::GetNumberOfVariableDependencies,
+    F::GetVariableDependencies,
+    F::GetAdjointDerivative,
+    F::GetIntervalDecimal,
+    F::SetIntervalDecimal,
+    F::GetShiftDecimal,
+    F::GetFloat32,
+    F::SetFloat32,
+    F::GetInt8,
+    F::SetUInt64,
+    F::GetBinary,
+    F::SetBinary,
+    F::GetClock,
+    F::SetClock,
+];
+
 impl F {
     /// FMI 2.0 functions.
     pub const COUNT: usize = 34;
@@ -252,20 +278,8 @@ impl F {
         match self {
             F::GetFloat32 | F::GetInt8 | F::GetBinary | F::GetClock => get,
             F::SetFloat32 | F::SetUInt64 | F::SetBinary | F::SetClock => set,
-            F::EnterEventMode
-            | F::EnterStepMode
-            | F::EnterConfigurationMode
-            | F::ExitConfigurationMode
-            | F::EvaluateDiscreteStates
-            | F::UpdateDiscreteStates
-            | F::GetNumberOfVariableDependencies
-            | F::GetVariableDependencies
-            | F::GetAdjointDerivative
-            | F::GetIntervalDecimal
-            | F::SetIntervalDecimal
-            | F::GetShiftDecimal
-            | F::GetDirectionalDerivative
-            | F::GetRealOutputDerivatives => m != M::Fatal,
+            F::GetDirectionalDerivative | F::GetRealOutputDerivatives => m != M::Fatal,
+            f if f.fmi3_only() => m != M::Fatal,
             // Shared with FMI 2.0: the same masks of the shared core, which the list above
             // agrees with (fmi3EnterInitializationMode is FMI 2.0's SetupExperiment + Enter).
             f => f.allowed(m),
@@ -280,27 +294,6 @@ impl F {
         let not_fatal = m != Fatal;
         match self {
             F::GetTypesPlatform | F::GetVersion | F::FreeInstance | F::Instantiate => true,
-            // FMI 3.0 only (not FMI 2.0 functions): see `allowed_in`.
-            F::EnterEventMode
-            | F::EnterStepMode
-            | F::EnterConfigurationMode
-            | F::ExitConfigurationMode
-            | F::EvaluateDiscreteStates
-            | F::UpdateDiscreteStates
-            | F::GetNumberOfVariableDependencies
-            | F::GetVariableDependencies
-            | F::GetAdjointDerivative
-            | F::GetIntervalDecimal
-            | F::SetIntervalDecimal
-            | F::GetShiftDecimal
-            | F::GetFloat32
-            | F::SetFloat32
-            | F::GetInt8
-            | F::SetUInt64
-            | F::GetBinary
-            | F::SetBinary
-            | F::GetClock
-            | F::SetClock => F::allowed_in(self, Std::Fmi3, m),
             F::SetDebugLogging | F::Reset | F::CancelStep => not_fatal,
             F::SetupExperiment | F::EnterInitializationMode => m == Instantiated,
             F::ExitInitializationMode => m == Init,
@@ -324,6 +317,8 @@ impl F {
             | F::GetIntegerStatus
             | F::GetBooleanStatus
             | F::GetStringStatus => matches!(m, StepComplete | StepFailed | Terminated),
+            // Only the FMI 3.0-only functions are left (every FMI 2.0 one is named above).
+            _ => F::allowed_in(self, Std::Fmi3, m),
         }
     }
 
@@ -351,27 +346,12 @@ impl F {
                 | F::GetIntegerStatus
                 | F::GetBooleanStatus
                 | F::GetStringStatus
-                | F::EnterEventMode
-                | F::EnterStepMode
-                | F::EnterConfigurationMode
-                | F::ExitConfigurationMode
-                | F::EvaluateDiscreteStates
-                | F::UpdateDiscreteStates
-                | F::GetNumberOfVariableDependencies
-                | F::GetVariableDependencies
-                | F::GetAdjointDerivative
-                | F::GetIntervalDecimal
-                | F::SetIntervalDecimal
-                | F::GetShiftDecimal
-                | F::GetFloat32
-                | F::SetFloat32
-                | F::GetInt8
-                | F::SetUInt64
-                | F::GetBinary
-                | F::SetBinary
-                | F::GetClock
-                | F::SetClock
-        )
+        ) || self.fmi3_only()
+    }
+
+    /// The FMI 3.0 functions without an FMI 2.0 counterpart (all refused by these FMUs).
+    pub fn fmi3_only(self) -> bool {
+        FMI3_ONLY.contains(&self)
     }
 }
 

@@ -907,27 +907,6 @@ impl<'h> World<'h> {
                 callbacks,
                 visible,
                 logging_on,
-            } if self.std == Std::Fmi3 => self.instantiate3(
-                *fmu,
-                *slot as usize,
-                name,
-                *fmu_type,
-                *guid,
-                *resources,
-                *callbacks,
-                *visible,
-                *logging_on,
-            ),
-            Op::Instantiate {
-                fmu,
-                slot,
-                name,
-                fmu_type,
-                guid,
-                resources,
-                callbacks,
-                visible,
-                logging_on,
             } => self.instantiate(
                 *fmu,
                 *slot as usize,
@@ -1071,7 +1050,6 @@ impl<'h> World<'h> {
             } if self.std == Std::Fmi2 => self.status(*fmu, *target, *function, *kind, *value_null),
             // Never decoded for FMI 3.0 (which has no status queries); `Fmi3Only` instead.
             Op::Status { fmu, target, .. } => self.fmi3_only(*fmu, *target, 0, 0),
-            Op::Unsupported(w, t, k) if self.std == Std::Fmi3 => self.unsupported3(*w, *t, *k),
             Op::Unsupported(w, t, k) => self.unsupported(*w, *t, *k),
             Op::Fmi3Only {
                 fmu,
@@ -1105,20 +1083,7 @@ impl<'h> World<'h> {
     ) {
         let (name_bytes, name_ok) = self.instance_name(w, slot, name);
         let fmu = self.h.fmu(w);
-        let guid_s: Option<CString> = match guid {
-            0 => Some(CString::new(fmu.guid.clone()).expect("GUID")),
-            1 => Some(CString::new(self.h.fmu(other(w)).guid.clone()).expect("GUID")),
-            2 => Some(c"{not-a-guid}%s".to_owned()),
-            _ => None,
-        };
-        let res: Option<CString> = match resources {
-            0 => None,
-            1 => Some(CString::new(self.h.resources_ok.clone()).expect("uri")),
-            2 => Some(CString::new(self.h.resources_bad.clone()).expect("uri")),
-            3 => Some(c"file:///nonexistent/resources/".to_owned()),
-            4 => Some(c"http://example.invalid/resources/".to_owned()),
-            _ => Some(c"\x01%s%n".to_owned()),
-        };
+        let (guid_s, res) = self.identity(w, guid, resources);
         let sink = Box::<Sink>::default();
         let cb = Box::new(log::callbacks(&*sink, callbacks == 2));
         let functions: *const fmi2CallbackFunctions = if callbacks == 0 {
@@ -1129,21 +1094,38 @@ impl<'h> World<'h> {
         let name_ptr = name_bytes
             .as_ref()
             .map_or(core::ptr::null(), |b| b.as_ptr() as *const c_char);
-        // SAFETY: every pointer is NULL or a valid NUL-terminated string / struct that outlives
-        // the call (and, for the callbacks and sink, the instance).
-        let c = unsafe {
-            (fmu.api.instantiate)(
-                name_ptr,
-                fmu_type,
-                guid_s.as_ref().map_or(core::ptr::null(), |g| g.as_ptr()),
-                res.as_ref().map_or(core::ptr::null(), |r| r.as_ptr()),
-                functions,
-                visible,
-                logging_on,
-            )
+        let (c, expect_ok) = match self.std {
+            // SAFETY: every pointer is NULL or a valid NUL-terminated string / struct that
+            // outlives the call (and, for the callbacks and sink, the instance).
+            Std::Fmi2 => (
+                unsafe {
+                    (fmu.api.instantiate)(
+                        name_ptr,
+                        fmu_type,
+                        guid_s.as_ref().map_or(core::ptr::null(), |g| g.as_ptr()),
+                        res.as_ref().map_or(core::ptr::null(), |r| r.as_ptr()),
+                        functions,
+                        visible,
+                        logging_on,
+                    )
+                },
+                callbacks != 0 && name_ok && fmu_type == 1 && guid == 0,
+            ),
+            // A NULL logMessage is legal in FMI 3.0: the instance then logs nothing.
+            Std::Fmi3 => (
+                self.instantiate3(
+                    w,
+                    name_ptr,
+                    [&guid_s, &res],
+                    &sink,
+                    fmu_type,
+                    callbacks == 2,
+                    [visible, logging_on],
+                ),
+                name_ok && fmu_type == 1 && guid == 0,
+            ),
         };
-        let expect_ok = callbacks != 0 && name_ok && fmu_type == 1 && guid == 0;
-        for e in &sink.all() {
+        for e in sink.all().iter().filter(|_| self.std == Std::Fmi2) {
             if e.format.as_deref() != Some("%s") {
                 violation!(self, "log line not sent as (\"%s\", message): {e:?}");
             }
@@ -1153,6 +1135,43 @@ impl<'h> World<'h> {
             return;
         }
         self.adopt(w, slot, c, &name_bytes, sink, cb, callbacks == 2);
+    }
+
+    /// The GUID / instantiation token (0 right, 1 the other FMU's, 2 garbage, 3 NULL) and the
+    /// resource location (0 NULL, 1 the shipped resources, 2 with a corrupt gains file, 3 a
+    /// directory that does not exist, 4 not what the standard asks for, 5 garbage): a `file:`
+    /// URI in FMI 2.0, a native path with a trailing separator in FMI 3.0.
+    fn identity(&self, w: Which, guid: u8, resources: u8) -> (Option<CString>, Option<CString>) {
+        let guid_s: Option<CString> = match guid {
+            0 => Some(CString::new(self.h.fmu(w).guid.clone()).expect("GUID")),
+            1 => Some(CString::new(self.h.fmu(other(w)).guid.clone()).expect("GUID")),
+            2 => Some(c"{not-a-guid}%s".to_owned()),
+            _ => None,
+        };
+        let h = self.h;
+        let (ok, bad, missing, wrong) = match self.std {
+            Std::Fmi2 => (
+                &h.resources_ok,
+                &h.resources_bad,
+                "file:///nonexistent/resources/",
+                "http://example.invalid/resources/",
+            ),
+            Std::Fmi3 => (
+                &h.dir_ok,
+                &h.dir_bad,
+                "/nonexistent/resources/",
+                &h.resources_ok[..],
+            ),
+        };
+        let res: Option<CString> = match resources {
+            0 => None,
+            1 => Some(CString::new(ok.clone()).expect("location")),
+            2 => Some(CString::new(bad.clone()).expect("location")),
+            3 => Some(CString::new(missing).expect("location")),
+            4 => Some(CString::new(wrong).expect("location")),
+            _ => Some(c"\x01%s%n".to_owned()),
+        };
+        (guid_s, res)
     }
 
     /// The checks after an instantiation function: NULL exactly when the arguments are bad,
@@ -1481,26 +1500,20 @@ impl<'h> World<'h> {
         let mut ints = vec![i32::MIN + 7; nv + GUARD];
         let mut bytes = vec![0xa5u8; nv + GUARD];
         let mut strs: Vec<*const c_char> = vec![GUARD_PTR; nv + GUARD];
-        let out = |p: *mut u8| if value_null { core::ptr::null_mut() } else { p };
-        let (rp, ip, bp, sp) = (
-            out(reals.as_mut_ptr().cast()).cast::<f64>(),
-            out(ints.as_mut_ptr().cast()).cast::<i32>(),
-            out(bytes.as_mut_ptr()),
-            out(strs.as_mut_ptr().cast()).cast::<*const c_char>(),
+        let p = self.value_buffer(
+            ty,
+            value_null,
+            [
+                reals.as_mut_ptr().cast(),
+                ints.as_mut_ptr().cast(),
+                bytes.as_mut_ptr(),
+                strs.as_mut_ptr().cast(),
+            ],
         );
         // In initialization mode a read of a computed output may fail with the parameters'
         // validation message (docs/fmi.md); the error line itself is checked by `invoke`.
         let (r, _) = self.invoke(w, d, F::GetReal.typed(ty), pred, |api, c| unsafe {
-            match (api, ty) {
-                (Abi::V2(a), Ty::Real) => (a.get_real)(c, vp, nvr, rp),
-                (Abi::V2(a), Ty::Integer) => (a.get_integer)(c, vp, nvr, ip),
-                (Abi::V2(a), Ty::Boolean) => (a.get_boolean)(c, vp, nvr, ip),
-                (Abi::V2(a), Ty::String) => (a.get_string)(c, vp, nvr, sp),
-                (Abi::V3(a), Ty::Real) => (a.get_float64)(c, vp, nvr, rp, nv),
-                (Abi::V3(a), Ty::Integer) => (a.get_int32)(c, vp, nvr, ip, nv),
-                (Abi::V3(a), Ty::Boolean) => (a.get_boolean)(c, vp, nvr, bp, nv),
-                (Abi::V3(a), Ty::String) => (a.get_string)(c, vp, nvr, sp, nv),
-            }
+            abi3::values_call(api, c, ty, false, vp, nvr, p, nv)
         });
         let guards_intact = reals[nv..]
             .iter()
@@ -1737,24 +1750,19 @@ impl<'h> World<'h> {
             Ty::Boolean => F::SetBoolean,
             Ty::String => F::SetString,
         };
-        let input = |p: *const u8| if value_null { core::ptr::null() } else { p };
-        let (rp, ip, bp, sp) = (
-            input(reals.as_ptr().cast()).cast::<f64>(),
-            input(ints.as_ptr().cast()).cast::<i32>(),
-            input(bytes.as_ptr()),
-            input(sptrs.as_ptr().cast()).cast::<*const c_char>(),
+        // (A setter only reads the buffer.)
+        let p = self.value_buffer(
+            ty,
+            value_null,
+            [
+                reals.as_ptr().cast_mut().cast(),
+                ints.as_ptr().cast_mut().cast(),
+                bytes.as_ptr().cast_mut(),
+                sptrs.as_ptr().cast_mut().cast(),
+            ],
         );
         let (r, _) = self.invoke(w, d, f, pred, |api, c| unsafe {
-            match (api, ty) {
-                (Abi::V2(a), Ty::Real) => (a.set_real)(c, vp, nvr, rp),
-                (Abi::V2(a), Ty::Integer) => (a.set_integer)(c, vp, nvr, ip),
-                (Abi::V2(a), Ty::Boolean) => (a.set_boolean)(c, vp, nvr, ip),
-                (Abi::V2(a), Ty::String) => (a.set_string)(c, vp, nvr, sp),
-                (Abi::V3(a), Ty::Real) => (a.set_float64)(c, vp, nvr, rp, nv),
-                (Abi::V3(a), Ty::Integer) => (a.set_int32)(c, vp, nvr, ip, nv),
-                (Abi::V3(a), Ty::Boolean) => (a.set_boolean)(c, vp, nvr, bp, nv),
-                (Abi::V3(a), Ty::String) => (a.set_string)(c, vp, nvr, sp, nv),
-            }
+            abi3::values_call(api, c, ty, true, vp, nvr, p, nv)
         });
         if r == abi::OK
             && let Dest::Live(w, s) = d
@@ -2339,13 +2347,25 @@ impl<'h> World<'h> {
         }
     }
 
+    /// The derivative functions, which these FMUs do not provide (FMI 3.0: see
+    /// `unsupported3`).
     fn unsupported(&mut self, w: Which, t: Target, k: u8) {
         let d = self.dest(w, t);
-        let f = [
-            F::GetDirectionalDerivative,
-            F::SetRealInputDerivatives,
-            F::GetRealOutputDerivatives,
-        ][k as usize % 3];
+        let f = match self.std {
+            Std::Fmi2 => [
+                F::GetDirectionalDerivative,
+                F::SetRealInputDerivatives,
+                F::GetRealOutputDerivatives,
+            ],
+            Std::Fmi3 => [
+                F::GetDirectionalDerivative,
+                F::GetAdjointDerivative,
+                F::GetRealOutputDerivatives,
+            ],
+        }[k as usize % 3];
+        if self.std == Std::Fmi3 {
+            return self.unsupported3(w, d, f);
+        }
         let junk = self.scratch.as_mut_ptr();
         self.invoke(w, d, f, Pred::MustError, |api, c| unsafe {
             let api = api.v2();

@@ -4,100 +4,9 @@
 //! is `world.rs`'s, shared with FMI 2.0.
 
 use super::*;
+pub(super) use crate::fmu::Abi;
+pub use crate::fuzz::oracle::FMI3_ONLY;
 use fmi_abi::fmi3 as f3;
-
-/// The ABI of one binary a call goes through.
-#[derive(Copy, Clone)]
-pub(super) enum Abi<'a> {
-    V2(&'a abi::Api),
-    V3(&'a f3::Functions),
-}
-
-/// The functions whose C signature is the same in both standards (up to `char` vs `uint8_t`
-/// buffers), called through either.
-macro_rules! same_in_both {
-    ($($name:ident / $v2:ident ($($a:ident: $t:ty),*) $(-> $r:ty)?;)*) => {
-        #[allow(clippy::unnecessary_cast)]
-        impl Abi<'_> {
-            $(
-                /// # Safety
-                /// The FMI pointer contract of the function.
-                pub(super) unsafe fn $name(self, c: C $(, $a: $t)*) $(-> $r)? {
-                    unsafe {
-                        match self {
-                            Abi::V2(x) => (x.$v2)(c $(, $a as _)*),
-                            Abi::V3(x) => (x.$name)(c $(, $a as _)*),
-                        }
-                    }
-                }
-            )*
-        }
-    };
-}
-
-same_in_both! {
-    get_fmu_state / get_fmu_state (s: *mut State) -> i32;
-    free_fmu_state / free_fmu_state (s: *mut State) -> i32;
-    serialized_fmu_state_size / serialized_fmu_state_size (s: State, n: *mut usize) -> i32;
-    serialize_fmu_state / serialize_fmu_state (s: State, b: *mut u8, n: usize) -> i32;
-    deserialize_fmu_state / de_serialize_fmu_state (b: *const u8, n: usize, s: *mut State) -> i32;
-}
-
-impl<'a> Abi<'a> {
-    /// The FMI 2.0 table, for the functions FMI 3.0 does not have.
-    pub(super) fn v2(self) -> &'a abi::Api {
-        match self {
-            Abi::V2(a) => a,
-            Abi::V3(_) => panic!("an FMI 2.0-only function called in an FMI 3.0 program"),
-        }
-    }
-    /// # Safety
-    /// `c` NULL or a live instance.
-    pub(super) unsafe fn free_instance(self, c: C) {
-        match self {
-            Abi::V2(a) => unsafe { (a.free_instance)(c) },
-            Abi::V3(a) => unsafe { (a.free_instance)(c) },
-        }
-    }
-    /// # Safety
-    /// `c` NULL or a live instance.
-    pub(super) unsafe fn set_fmu_state(self, c: C, s: State) -> i32 {
-        match self {
-            Abi::V2(a) => unsafe { (a.set_fmu_state)(c, s) },
-            Abi::V3(a) => unsafe { (a.set_fmu_state)(c, s) },
-        }
-    }
-    /// The functions that take only the instance: 0 exit initialization, 1 terminate, 2 reset.
-    ///
-    /// # Safety
-    /// `c` NULL or a live instance.
-    unsafe fn instance_only(self, c: C, k: u8) -> i32 {
-        let (f2, f3) = match self {
-            Abi::V2(a) => (
-                Some([a.exit_initialization_mode, a.terminate, a.reset]),
-                None,
-            ),
-            Abi::V3(a) => (
-                None,
-                Some([a.exit_initialization_mode, a.terminate, a.reset]),
-            ),
-        };
-        match (f2, f3) {
-            (Some(f), _) => unsafe { f[k as usize](c) },
-            (_, Some(f)) => unsafe { f[k as usize](c) },
-            _ => unreachable!(),
-        }
-    }
-    pub(super) unsafe fn exit_initialization_mode(self, c: C) -> i32 {
-        unsafe { self.instance_only(c, 0) }
-    }
-    pub(super) unsafe fn terminate(self, c: C) -> i32 {
-        unsafe { self.instance_only(c, 1) }
-    }
-    pub(super) unsafe fn reset(self, c: C) -> i32 {
-        unsafe { self.instance_only(c, 2) }
-    }
-}
 
 /// What the oracle knows of the value references of a Get/Set call: the array passed (None:
 /// NULL) and its length; the FMI 2.0 element each value belongs to, in order (None for the
@@ -119,36 +28,63 @@ pub(super) fn var_type(ty: Ty) -> VarType {
     }
 }
 
+/// One getter (`set` false) or setter of `ty` through either ABI. `p` is the values: `f64`,
+/// `c_int` (FMI 2.0 Booleans too), `u8` (FMI 3.0 Booleans) or string pointers, as `ty` and the
+/// ABI say; a setter only reads it. `nv` (FMI 3.0's `nValues`) is unused in FMI 2.0.
+///
+/// # Safety
+/// The FMI pointer contract of the function called.
+#[allow(clippy::too_many_arguments)]
+pub(super) unsafe fn values_call(
+    api: Abi,
+    c: C,
+    ty: Ty,
+    set: bool,
+    vp: *const u32,
+    nvr: usize,
+    p: *mut u8,
+    nv: usize,
+) -> i32 {
+    let q = p.cast_const();
+    unsafe {
+        match (api, set, ty) {
+            (Abi::V2(a), false, Ty::Real) => (a.get_real)(c, vp, nvr, p.cast()),
+            (Abi::V2(a), false, Ty::Integer) => (a.get_integer)(c, vp, nvr, p.cast()),
+            (Abi::V2(a), false, Ty::Boolean) => (a.get_boolean)(c, vp, nvr, p.cast()),
+            (Abi::V2(a), false, Ty::String) => (a.get_string)(c, vp, nvr, p.cast()),
+            (Abi::V2(a), true, Ty::Real) => (a.set_real)(c, vp, nvr, q.cast()),
+            (Abi::V2(a), true, Ty::Integer) => (a.set_integer)(c, vp, nvr, q.cast()),
+            (Abi::V2(a), true, Ty::Boolean) => (a.set_boolean)(c, vp, nvr, q.cast()),
+            (Abi::V2(a), true, Ty::String) => (a.set_string)(c, vp, nvr, q.cast()),
+            (Abi::V3(a), false, Ty::Real) => (a.get_float64)(c, vp, nvr, p.cast(), nv),
+            (Abi::V3(a), false, Ty::Integer) => (a.get_int32)(c, vp, nvr, p.cast(), nv),
+            (Abi::V3(a), false, Ty::Boolean) => (a.get_boolean)(c, vp, nvr, p, nv),
+            (Abi::V3(a), false, Ty::String) => (a.get_string)(c, vp, nvr, p.cast(), nv),
+            (Abi::V3(a), true, Ty::Real) => (a.set_float64)(c, vp, nvr, q.cast(), nv),
+            (Abi::V3(a), true, Ty::Integer) => (a.set_int32)(c, vp, nvr, q.cast(), nv),
+            (Abi::V3(a), true, Ty::Boolean) => (a.set_boolean)(c, vp, nvr, q, nv),
+            (Abi::V3(a), true, Ty::String) => (a.set_string)(c, vp, nvr, q.cast(), nv),
+        }
+    }
+}
+
 /// Values after `nValues` in a getter's buffer, which the FMU must leave alone.
 pub(super) const GUARD: usize = 4;
 pub(super) const GUARD_PTR: *const c_char = 0x5a5a_5a5a as *const c_char;
 
-/// The FMI 3.0 functions `Op::Fmi3Only` picks from: all refused by this FMU, the getters and
-/// setters of types it has no variables of refusing every reference and accepting none.
-pub const FMI3_ONLY: [F; 20] = [
-    F::EnterEventMode,
-    F::EnterStepMode,
-    F::EnterConfigurationMode,
-    F::ExitConfigurationMode,
-    F::EvaluateDiscreteStates,
-    F::UpdateDiscreteStates,
-    F::GetNumberOfVariableDependencies,
-    F::GetVariableDependencies,
-    F::GetAdjointDerivative,
-    F::GetIntervalDecimal,
-    F::SetIntervalDecimal,
-    F::GetShiftDecimal,
-    F::GetFloat32,
-    F::SetFloat32,
-    F::GetInt8,
-    F::SetUInt64,
-    F::GetBinary,
-    F::SetBinary,
-    F::GetClock,
-    F::SetClock,
-];
-
 impl<'h> World<'h> {
+    /// The value buffer of `ty` a Get/Set call passes (`[f64, c_int, u8, string pointers]`;
+    /// NULL with `null`).
+    pub(super) fn value_buffer(&self, ty: Ty, null: bool, [r, i, b, s]: [*mut u8; 4]) -> *mut u8 {
+        match (null, self.std, ty) {
+            (true, ..) => core::ptr::null_mut(),
+            (_, _, Ty::Real) => r,
+            (_, Std::Fmi3, Ty::Boolean) => b,
+            (_, _, Ty::Integer | Ty::Boolean) => i,
+            (_, _, Ty::String) => s,
+        }
+    }
+
     /// A status's name in this world's standard, for messages.
     pub(super) fn status_name(&self, r: i32) -> &'static str {
         match self.std {
@@ -160,46 +96,23 @@ impl<'h> World<'h> {
     /// The ABI of `w` this world drives.
     pub(super) fn abi(&self, w: Which) -> Abi<'h> {
         let h: &'h Harness = self.h;
-        match self.std {
-            Std::Fmi2 => Abi::V2(&h.fmu(w).api),
-            Std::Fmi3 => Abi::V3(&h.fmu(w).api3),
-        }
+        h.fmu(w).abi(self.std)
     }
 
-    /// `fmi3InstantiateCoSimulation`; the FMI 2.0 `Op::Instantiate` arguments mapped as the
-    /// op's documentation says.
+    /// `fmi3InstantiateCoSimulation` with `Op::Instantiate`'s arguments mapped as its
+    /// documentation says (`strings`: the token and the resource path).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn instantiate3(
-        &mut self,
+        &self,
         w: Which,
-        slot: usize,
-        name: &Str,
+        name: *const c_char,
+        strings: [&Option<CString>; 2],
+        sink: &Sink,
         fmu_type: i32,
-        token: u8,
-        resources: u8,
-        callbacks: u8,
-        visible: i32,
-        logging_on: i32,
-    ) {
-        let (name_bytes, name_ok) = self.instance_name(w, slot, name);
+        logger: bool,
+        [visible, logging_on]: [i32; 2],
+    ) -> C {
         let fmu = self.h.fmu(w);
-        let token_s: Option<CString> = match token {
-            0 => Some(CString::new(fmu.guid.clone()).expect("token")),
-            1 => Some(CString::new(self.h.fmu(other(w)).guid.clone()).expect("token")),
-            2 => Some(c"{not-a-token}%s".to_owned()),
-            _ => None,
-        };
-        // FMI 3.0's resourcePath is a native path with a trailing separator.
-        let res: Option<CString> = match resources {
-            0 => None,
-            1 => Some(CString::new(self.h.dir_ok.clone()).expect("path")),
-            2 => Some(CString::new(self.h.dir_bad.clone()).expect("path")),
-            3 => Some(c"/nonexistent/resources/".to_owned()),
-            4 => Some(CString::new(self.h.resources_ok.clone()).expect("uri")),
-            _ => Some(c"\x01%s%n".to_owned()),
-        };
-        let sink = Box::<Sink>::default();
-        let logger = callbacks == 2;
         // fmu_type: 1 a Co-Simulation master without events; 0 asks for Event Mode, any
         // other value for intermediate variables: both refused (hasEventMode="false",
         // providesIntermediateUpdate="false").
@@ -208,33 +121,24 @@ impl<'h> World<'h> {
             0 | 1 => 0,
             k => 1 + (k.unsigned_abs() % 2) as usize,
         };
-        let name_ptr = name_bytes
-            .as_ref()
-            .map_or(core::ptr::null(), |b| b.as_ptr() as *const c_char);
+        let ptr = |s: &Option<CString>| s.as_ref().map_or(core::ptr::null(), |r| r.as_ptr());
         let log_message: Option<f3::LogMessageCallback> = logger.then_some(log::fmi3_log_message);
         // SAFETY: every pointer is NULL or valid for the call (the sink for the instance).
-        let c = unsafe {
+        unsafe {
             (fmu.api3.instantiate_co_simulation)(
-                name_ptr,
-                token_s.as_ref().map_or(core::ptr::null(), |g| g.as_ptr()),
-                res.as_ref().map_or(core::ptr::null(), |r| r.as_ptr()),
+                name,
+                ptr(strings[0]),
+                ptr(strings[1]),
                 visible as u8,
                 logging_on as u8,
                 u8::from(fmu_type == 0),
                 u8::from(visible & 2 != 0),
                 required.as_ptr(),
                 n_required,
-                &*sink as *const Sink as *mut c_void,
+                sink as *const Sink as *mut c_void,
                 log_message,
                 None,
             )
-        };
-        // A NULL logMessage is legal in FMI 3.0: the instance then logs nothing.
-        let expect_ok = name_ok && fmu_type == 1 && token == 0;
-        self.instantiated(w, c, expect_ok, logger, &sink);
-        if !c.is_null() {
-            let cb = Box::new(log::callbacks(&*sink, false));
-            self.adopt(w, slot, c, &name_bytes, sink, cb, logger);
         }
     }
 
@@ -279,13 +183,7 @@ impl<'h> World<'h> {
     /// The FMI 3.0 derivative functions (providesDirectionalDerivatives,
     /// providesAdjointDerivatives false, maxOutputDerivativeOrder 0), with garbage arguments:
     /// they are never read.
-    pub(super) fn unsupported3(&mut self, w: Which, t: Target, k: u8) {
-        let d = self.dest(w, t);
-        let f = [
-            F::GetDirectionalDerivative,
-            F::GetAdjointDerivative,
-            F::GetRealOutputDerivatives,
-        ][k as usize % 3];
+    pub(super) fn unsupported3(&mut self, w: Which, d: Dest, f: F) {
         let junk = self.scratch.as_mut_ptr();
         self.invoke(w, d, f, Pred::MustError, |api, c| unsafe {
             let Abi::V3(a) = api else { unreachable!() };
