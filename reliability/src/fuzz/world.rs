@@ -36,7 +36,7 @@ use crate::fmu::Loaded;
 use crate::log::{self, Sink};
 use abi3::{Abi, GUARD, GUARD_PTR, Refs, var_type};
 use core::ffi::{c_char, c_int, c_void};
-use fmi2::types::fmi2CallbackFunctions;
+use fmi_abi::fmi2::CallbackFunctions;
 use fmi2_import::VarType;
 use std::collections::{HashMap, HashSet};
 use std::ffi::{CStr, CString};
@@ -156,7 +156,7 @@ struct Inst {
     c: C,
     name: String,
     sink: Box<Sink>,
-    _callbacks: Box<fmi2CallbackFunctions>,
+    _callbacks: Box<CallbackFunctions>,
     logger: bool,
     sh: Shadow,
     /// The instance's serialized state after the last call (None: unknown or fatal).
@@ -1086,7 +1086,7 @@ impl<'h> World<'h> {
         let (guid_s, res) = self.identity(w, guid, resources);
         let sink = Box::<Sink>::default();
         let cb = Box::new(log::callbacks(&*sink, callbacks == 2));
-        let functions: *const fmi2CallbackFunctions = if callbacks == 0 {
+        let functions: *const CallbackFunctions = if callbacks == 0 {
             core::ptr::null()
         } else {
             &*cb
@@ -1231,7 +1231,7 @@ impl<'h> World<'h> {
         c: C,
         name_bytes: &Option<Vec<u8>>,
         sink: Box<Sink>,
-        cb: Box<fmi2CallbackFunctions>,
+        cb: Box<CallbackFunctions>,
         logger: bool,
     ) {
         let name = CStr::from_bytes_with_nul(name_bytes.as_deref().unwrap_or(b"\0"))
