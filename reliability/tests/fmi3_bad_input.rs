@@ -52,6 +52,12 @@ fn a_wrong_n_values_is_an_error_naming_it_and_nothing_is_read_or_written_past_it
         s.initialize(0.0, &[], &[]).unwrap();
         assert_eq!(s.step(H), abi::OK);
         let c = s.component();
+        // The arrays of modelDescription/fmi3/*.xml (their FMI 2.0 blocks grouped).
+        let expected = match which {
+            Which::Plant => 19,
+            Which::Ftc => 10,
+        };
+        assert_eq!(arrays(&fmu).len(), expected);
         for v in arrays(&fmu) {
             let n = v.elements.len();
             for wrong in [0, 1, n - 1, n + 1, 2 * n] {
@@ -120,10 +126,10 @@ fn fixed_array_parameters_are_set_only_in_instantiated_and_initialization_mode()
                 .is_some_and(|e| e.causality == fmi2_import::Causality::Parameter)
         })
         .collect();
-    assert!(
-        params.len() >= 10,
-        "the plant's array parameters: {}",
-        params.len()
+    assert_eq!(
+        params.len(),
+        13,
+        "the plant's array parameters (x0 … gust_std)"
     );
     let mut s = slave(&fmu, "fixed-arrays");
     let c = s.component();

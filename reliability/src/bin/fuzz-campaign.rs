@@ -242,7 +242,7 @@ fn report(std: Std, total: &Stats, violations: &[String], secs: f64) {
         total.statuses[4],
         total.statuses[5]
     );
-    println!("fmi2Error into the error state: {}", total.into_error_state);
+    println!("Error into the error state: {}", total.into_error_state);
     println!("distinct error reasons: {}", total.reasons.len());
     println!("violations: {}", violations.len());
     // One line with the figures, for `cargo xtask test`'s summary.
