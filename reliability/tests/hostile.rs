@@ -421,6 +421,13 @@ fn a_dead_rotor_pair_adjacent_or_opposite_keeps_every_command_in_range() {
 fn hold_controller(controller: i32, y: [f64; 12], seconds: f64) -> (End, usize, (f64, f64)) {
     let fmi2 = hold_controller_in(Std::Fmi2, controller, y, seconds);
     let fmi3 = hold_controller_in(Std::Fmi3, controller, y, seconds);
+    // F13: the FMI 3.0 reason speaks FMI 3.0 (its function and state names).
+    if let End::Stopped { reason, .. } = &fmi3.0 {
+        assert!(
+            !reason.contains("fmi2") && !reason.contains("stepFailed"),
+            "an FMI 3.0 reason in FMI 2.0 words: {reason}"
+        );
+    }
     assert_eq!(
         fmi3.0.in_fmi2_words(),
         fmi2.0,
