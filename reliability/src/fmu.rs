@@ -1,9 +1,11 @@
 //! One loaded FMU binary and what a master knows of it: the modelDescription.xml (read out of
 //! the binary with `fmi2rs_get_text`, parsed with our importer's parser), its GUID, and the
-//! value references grouped by type.
+//! value references grouped by type; and its FMI 3.0 face: the function table of
+//! `fmi_abi::fmi3` resolved from the same binary, and the FMI 3.0 variables.
 
 use crate::abi::Api;
 use crate::binaries::{self, Which};
+use crate::fuzz::Std;
 use fmi2_import::{Causality, Initial, ModelDescription, VarType, Variability, VariableKind};
 
 /// What the harness needs of one variable.
@@ -21,10 +23,159 @@ pub struct Var {
     pub start: Option<f64>,
 }
 
+/// An FMI 3.0 variable as docs/fmi.md ("FMI 3.0") defines it from the FMI 2.0 ones: the
+/// block `base[1]`…`base[n]` is the array `base` (value reference = its first element's),
+/// any other variable is a scalar of the same value reference.
+#[derive(Clone, Debug)]
+pub struct Var3 {
+    pub name: String,
+    pub vr: u32,
+    pub ty: VarType,
+    /// The FMI 2.0 value references of its elements, in order (one for a scalar).
+    pub elements: Vec<u32>,
+}
+
+/// Group the FMI 2.0 variables (sorted by value reference) into the FMI 3.0 ones.
+pub fn group_fmi3(vars: &[Var]) -> Vec<Var3> {
+    let mut out: Vec<Var3> = Vec::new();
+    for v in vars {
+        let base = v
+            .name
+            .strip_suffix(']')
+            .and_then(|n| n.rsplit_once('['))
+            .map(|(b, _)| b);
+        match (base, out.last_mut()) {
+            (Some(b), Some(last))
+                if last.name == b
+                    && last.ty == v.ty
+                    && last.elements.last().is_some_and(|p| p + 1 == v.vr) =>
+            {
+                last.elements.push(v.vr)
+            }
+            _ => out.push(Var3 {
+                name: base.unwrap_or(&v.name).to_string(),
+                vr: v.vr,
+                ty: v.ty,
+                elements: vec![v.vr],
+            }),
+        }
+    }
+    out
+}
+
+/// The ABI of one binary a call goes through.
+#[derive(Copy, Clone)]
+pub enum Abi<'a> {
+    V2(&'a crate::abi::Api),
+    V3(&'a fmi_abi::fmi3::Functions),
+}
+
+/// The functions whose crate::abi::C signature is the same in both standards (up to `char` vs `uint8_t`
+/// buffers), called through either.
+macro_rules! same_in_both {
+    ($($name:ident / $v2:ident ($($a:ident: $t:ty),*) $(-> $r:ty)?;)*) => {
+        #[allow(clippy::unnecessary_cast)]
+        impl Abi<'_> {
+            $(
+                /// # Safety
+                /// The FMI pointer contract of the function.
+                pub unsafe fn $name(self, c: crate::abi::C $(, $a: $t)*) $(-> $r)? {
+                    unsafe {
+                        match self {
+                            Abi::V2(x) => (x.$v2)(c $(, $a as _)*),
+                            Abi::V3(x) => (x.$name)(c $(, $a as _)*),
+                        }
+                    }
+                }
+            )*
+        }
+    };
+}
+
+same_in_both! {
+    get_fmu_state / get_fmu_state (s: *mut crate::abi::State) -> i32;
+    free_fmu_state / free_fmu_state (s: *mut crate::abi::State) -> i32;
+    serialized_fmu_state_size / serialized_fmu_state_size (s: crate::abi::State, n: *mut usize) -> i32;
+    serialize_fmu_state / serialize_fmu_state (s: crate::abi::State, b: *mut u8, n: usize) -> i32;
+    deserialize_fmu_state / de_serialize_fmu_state (b: *const u8, n: usize, s: *mut crate::abi::State) -> i32;
+}
+
+impl<'a> Abi<'a> {
+    /// The FMI 2.0 table, for the functions FMI 3.0 does not have.
+    pub fn v2(self) -> &'a crate::abi::Api {
+        match self {
+            Abi::V2(a) => a,
+            Abi::V3(_) => panic!("an FMI 2.0-only function called in an FMI 3.0 program"),
+        }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn free_instance(self, c: crate::abi::C) {
+        match self {
+            Abi::V2(a) => unsafe { (a.free_instance)(c) },
+            Abi::V3(a) => unsafe { (a.free_instance)(c) },
+        }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn set_fmu_state(self, c: crate::abi::C, s: crate::abi::State) -> i32 {
+        match self {
+            Abi::V2(a) => unsafe { (a.set_fmu_state)(c, s) },
+            Abi::V3(a) => unsafe { (a.set_fmu_state)(c, s) },
+        }
+    }
+    /// The functions that take only the instance: 0 exit initialization, 1 terminate, 2 reset.
+    ///
+    /// # Safety
+    /// `c` NULL or a live instance.
+    ///
+    /// (The three are one array per table, so one dispatch serves them.)
+    unsafe fn instance_only(self, c: crate::abi::C, k: u8) -> i32 {
+        let (f2, f3) = match self {
+            Abi::V2(a) => (
+                Some([a.exit_initialization_mode, a.terminate, a.reset]),
+                None,
+            ),
+            Abi::V3(a) => (
+                None,
+                Some([a.exit_initialization_mode, a.terminate, a.reset]),
+            ),
+        };
+        match (f2, f3) {
+            (Some(f), _) => unsafe { f[k as usize](c) },
+            (_, Some(f)) => unsafe { f[k as usize](c) },
+            _ => unreachable!(),
+        }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn exit_initialization_mode(self, c: crate::abi::C) -> i32 {
+        unsafe { self.instance_only(c, 0) }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn terminate(self, c: crate::abi::C) -> i32 {
+        unsafe { self.instance_only(c, 1) }
+    }
+    /// # Safety
+    /// `c` NULL or a live instance.
+    pub unsafe fn reset(self, c: crate::abi::C) -> i32 {
+        unsafe { self.instance_only(c, 2) }
+    }
+}
+
 /// A loaded FMU binary.
 pub struct Loaded {
     pub which: Which,
     pub api: Api,
+    /// The FMI 3.0 functions of the same binary.
+    pub api3: fmi_abi::fmi3::Functions,
+    /// The FMI 3.0 variables, in value-reference order.
+    pub vars3: Vec<Var3>,
+    /// Their value references by type: Real (Float64), Integer (Int32), Boolean, String.
+    pub refs3: [Vec<u32>; 4],
+    /// The FMI 2.0 references of array elements after the first: not FMI 3.0 references.
+    pub inner3: Vec<u32>,
     pub guid: String,
     /// The 16 GUID bytes the FMUstate header carries (docs/fmi.md, FMUstate byte format).
     pub guid16: [u8; 16],
@@ -39,6 +190,8 @@ pub struct Loaded {
     /// Real inputs, in vr order (the plant's `Omega[1..8]`, the controller's `y`, `ref`).
     pub real_inputs: Vec<u32>,
     pub max_vr: u32,
+    /// Keeps the FMI 3.0 function pointers valid (a second handle on the same library).
+    _lib3: libloading::Library,
 }
 
 /// Parse `{8-4-4-4-12}` into its 16 bytes.
@@ -59,6 +212,11 @@ impl Loaded {
     pub fn load(which: Which) -> Result<Loaded, String> {
         let path = binaries::binary(which)?;
         let api = Api::load(&path)?;
+        // SAFETY: as in `Api::load`; the symbols have the FMI 3.0 signatures of the table.
+        let lib3 = unsafe { libloading::Library::new(&path) }
+            .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
+        let api3 = unsafe { fmi_abi::fmi3::Functions::resolve(&lib3) }
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         let xml = api.text(fmi2::ffi::text_kind::MODEL_DESCRIPTION)?;
         let md = ModelDescription::parse(&xml).map_err(|e| e.to_string())?;
         let guid = md.guid.clone();
@@ -105,6 +263,7 @@ impl Loaded {
             .filter(|v| v.ty == VarType::Real && v.causality == Causality::Input)
             .map(|v| v.vr)
             .collect();
+        let vars3 = group_fmi3(&vars);
         Ok(Loaded {
             which,
             reals: of(VarType::Real),
@@ -114,7 +273,21 @@ impl Loaded {
             real_parameters,
             real_inputs,
             max_vr: vars.iter().map(|v| v.vr).max().unwrap_or(0),
+            refs3: [
+                VarType::Real,
+                VarType::Integer,
+                VarType::Boolean,
+                VarType::String,
+            ]
+            .map(|t| vars3.iter().filter(|v| v.ty == t).map(|v| v.vr).collect()),
+            inner3: vars3
+                .iter()
+                .flat_map(|v| v.elements.iter().skip(1).copied())
+                .collect(),
+            vars3,
             vars,
+            api3,
+            _lib3: lib3,
             api,
             guid,
             guid16,
@@ -127,6 +300,30 @@ impl Loaded {
             .binary_search_by_key(&vr, |v| v.vr)
             .ok()
             .map(|i| &self.vars[i])
+    }
+
+    /// The function table of `std`.
+    pub fn abi(&self, std: Std) -> Abi<'_> {
+        match std {
+            Std::Fmi2 => Abi::V2(&self.api),
+            Std::Fmi3 => Abi::V3(&self.api3),
+        }
+    }
+
+    /// The FMI 3.0 variable whose value reference is `vr` (not an element's).
+    pub fn var3(&self, vr: u32) -> Option<&Var3> {
+        self.vars3
+            .binary_search_by_key(&vr, |v| v.vr)
+            .ok()
+            .map(|i| &self.vars3[i])
+    }
+
+    /// The FMI 3.0 variable holding the element of FMI 2.0 value reference `vr`, and the
+    /// element's index in it.
+    pub fn array_of(&self, vr: u32) -> Option<(&Var3, usize)> {
+        let i = self.vars3.partition_point(|v| v.vr <= vr).checked_sub(1)?;
+        let v = &self.vars3[i];
+        v.elements.iter().position(|e| *e == vr).map(|k| (v, k))
     }
 
     pub fn vr(&self, name: &str) -> u32 {

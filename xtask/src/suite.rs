@@ -27,6 +27,10 @@ pub const DEBIAN_PACKAGES: &[&str] = &[
 const FUZZ_SMOKE_SEED: &str = "20261214";
 const FUZZ_SMOKE_PROGRAMS: &str = "30000";
 const FUZZ_SMOKE_CAP_SECONDS: &str = "110";
+/// The same through the FMI 3.0 ABI of the same binaries (issue 11): fewer programs, as an FMI
+/// 3.0 program costs more (arrays, every op through the array layout); about 30 s too.
+const FUZZ3_SMOKE_SEED: &str = "20261218";
+const FUZZ3_SMOKE_PROGRAMS: &str = "10000";
 
 struct Stage {
     name: &'static str,
@@ -44,6 +48,29 @@ fn is_summary(line: &str) -> bool {
         .nth(1)
         .is_some_and(|t| t.trim_end().ends_with('s'));
     line.starts_with("test result:") || (counts && timed)
+}
+
+/// A seeded fuzz-campaign run through the `std` ABI (`fmi2` | `fmi3`).
+fn fuzz_smoke(cargo: &str, std: &str, seed: &str, programs: &str) -> Command {
+    let mut c = Command::new(cargo);
+    c.args([
+        "run",
+        "--quiet",
+        "-p",
+        "reliability",
+        "--bin",
+        "fuzz-campaign",
+        "--",
+        "--std",
+        std,
+        "--seed",
+        seed,
+        "--programs",
+        programs,
+        "--seconds",
+        FUZZ_SMOKE_CAP_SECONDS,
+    ]);
+    c
 }
 
 /// fuzz-campaign's figures line, its time-cap notice and its violations.
@@ -139,21 +166,13 @@ pub fn run(root: &Path) -> Result<()> {
     // machine within the two minutes the issue allows.
     stage(
         "fuzz smoke",
-        Command::new(&cargo).args([
-            "run",
-            "--quiet",
-            "-p",
-            "reliability",
-            "--bin",
-            "fuzz-campaign",
-            "--",
-            "--seed",
-            FUZZ_SMOKE_SEED,
-            "--programs",
-            FUZZ_SMOKE_PROGRAMS,
-            "--seconds",
-            FUZZ_SMOKE_CAP_SECONDS,
-        ]),
+        &mut fuzz_smoke(&cargo, "fmi2", FUZZ_SMOKE_SEED, FUZZ_SMOKE_PROGRAMS),
+        is_fuzz_figure,
+    )?;
+    // The FMI 3.0 smoke run (docs/reliability.md, "FMI 3.0"): the FMI 3.0 oracle and ABI.
+    stage(
+        "fuzz smoke (FMI 3.0)",
+        &mut fuzz_smoke(&cargo, "fmi3", FUZZ3_SMOKE_SEED, FUZZ3_SMOKE_PROGRAMS),
         is_fuzz_figure,
     )?;
     // The win64 binaries under Wine against the linux64 ones (docs/fmi.md, "Platforms").
