@@ -27,6 +27,7 @@ pub mod params;
 pub mod plant;
 pub mod rk4;
 pub mod snapshot;
+pub mod splitmix;
 pub mod time;
 
 pub use faults::FaultConfig;

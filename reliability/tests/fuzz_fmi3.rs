@@ -4,19 +4,14 @@
 //! predicts (fmi3OK where it says valid, fmi3Error where it says invalid: any disagreement
 //! would be a violation, which `run_bytes` panics on).
 
+use octorotor::splitmix::SplitMix64;
 use reliability::fuzz::oracle::{F, M};
 use reliability::fuzz::{self, Options, Stats};
 
-/// SplitMix64, as fuzz-campaign.
+/// Programs drawn as fuzz-campaign draws them.
 fn programs(seed: u64, n: usize) -> Vec<Vec<u8>> {
-    let mut x = seed;
-    let mut next = || {
-        x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = x;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    };
+    let mut rng = SplitMix64(seed);
+    let mut next = || rng.next_u64();
     (0..n)
         .map(|_| {
             let len = (next() % 2049) as usize;

@@ -4,6 +4,7 @@
 //! stress the settle-time bookkeeping.
 
 use ftc::{ControllerKind, Gains};
+use octorotor::splitmix::SplitMix64;
 use sim::metrics::{Metrics, compute_streamed};
 use sim::{Scenario, SimConfig, Trace, compute_metrics, simulate};
 
@@ -54,21 +55,6 @@ fn streamed_metrics_equal_the_buffered_ones_bit_for_bit_on_every_paper_run() {
     assert!(settled > 10, "only {settled} settle times");
 }
 
-/// A small deterministic generator (SplitMix64) for the altered traces.
-struct Mix(u64);
-impl Mix {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Estimates that decay, jump, turn NaN, and faults that grow late, end early or stay zero:
 /// the cases where the last violation of the final tolerance is hard to know early.
 #[test]
@@ -78,16 +64,16 @@ fn streamed_settle_times_match_on_adversarial_estimates_and_faults() {
         ..SimConfig::new(Scenario::Actuator, ControllerKind::Ftc2, Gains::bundled())
     };
     let base = simulate(&config).unwrap();
-    let mut rng = Mix(7);
+    let mut rng = SplitMix64(7);
     let mut nan_cases = 0usize;
     for case in 0..200 {
         let mut trace = base.clone();
         let n = trace.samples.len();
         if case % 3 == 0 {
-            trace.samples.truncate(1 + (rng.next() as usize % n));
+            trace.samples.truncate(1 + (rng.next_u64() as usize % n));
         }
         let n = trace.samples.len();
-        let onset = rng.next() as usize % n;
+        let onset = rng.next_u64() as usize % n;
         let amplitude = 10f64.powf(4.0 * rng.unit() - 2.0);
         let decay = 1.0 + 0.05 * rng.unit();
         for (k, s) in trace.samples.iter_mut().enumerate() {

@@ -7,6 +7,7 @@
 //! drawn uniformly (mass and arm on a log scale, so that small and large frames are equally
 //! represented).
 
+use octorotor::splitmix::SplitMix64;
 use octorotor::{Geometry, PlantParams};
 
 /// The ranges of the family.
@@ -39,30 +40,14 @@ impl Default for Family {
     }
 }
 
-/// SplitMix64: a tiny seeded generator, so that a sample is the same on every machine.
-struct SplitMix64(u64);
+/// Uniform in [lo, hi).
+fn uniform(rng: &mut SplitMix64, (lo, hi): (f64, f64)) -> f64 {
+    lo + (hi - lo) * rng.unit()
+}
 
-impl SplitMix64 {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn uniform(&mut self, (lo, hi): (f64, f64)) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    fn log_uniform(&mut self, (lo, hi): (f64, f64)) -> f64 {
-        (lo.ln() + (hi.ln() - lo.ln()) * self.unit()).exp()
-    }
+/// Log-uniform in [lo, hi).
+fn log_uniform(rng: &mut SplitMix64, (lo, hi): (f64, f64)) -> f64 {
+    (lo.ln() + (hi.ln() - lo.ln()) * rng.unit()).exp()
 }
 
 impl Family {
@@ -70,12 +55,12 @@ impl Family {
     /// [`Geometry::ALL`] with the index, so any run of consecutive indices covers all of them.
     pub fn sample(&self, seed: u64, index: u64) -> PlantParams {
         let mut rng = SplitMix64(seed ^ index.wrapping_mul(0xd134_2543_de82_ef95));
-        let m = rng.log_uniform(self.mass);
-        let l = rng.log_uniform(self.arm);
-        let ixx = rng.uniform(self.roll_inertia_factor) * m * l * l;
-        let izz = rng.uniform(self.yaw_ratio) * ixx;
-        let omega_max = rng.uniform(self.omega_max);
-        let hover = rng.uniform(self.hover_fraction) * omega_max;
+        let m = log_uniform(&mut rng, self.mass);
+        let l = log_uniform(&mut rng, self.arm);
+        let ixx = uniform(&mut rng, self.roll_inertia_factor) * m * l * l;
+        let izz = uniform(&mut rng, self.yaw_ratio) * ixx;
+        let omega_max = uniform(&mut rng, self.omega_max);
+        let hover = uniform(&mut rng, self.hover_fraction) * omega_max;
         let defaults = PlantParams::default();
         let b = m * defaults.g / (8.0 * hover * hover);
         let all = Geometry::ALL;

@@ -14,6 +14,7 @@
 //! generated program run through each, with figures per standard).
 
 use clap::{Parser, ValueEnum};
+use octorotor::splitmix::SplitMix64;
 use reliability::fuzz::{self, Options, Stats, Std};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
@@ -86,18 +87,6 @@ fn positive_seconds(s: &str) -> Result<f64, String> {
     }
 }
 
-/// SplitMix64.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-}
-
 fn message(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<String>()
         .cloned()
@@ -150,7 +139,7 @@ fn main() {
         eprintln!("error: --out {}: {e}", out.display());
         std::process::exit(2);
     }
-    let mut rng = Rng(a.seed);
+    let mut rng = SplitMix64(a.seed);
     let stds = a.std.stds();
     let mut totals: Vec<Stats> = vec![Stats::default(); stds.len()];
     let mut violations: Vec<Vec<String>> = vec![Vec::new(); stds.len()];
@@ -160,8 +149,8 @@ fn main() {
     let mut n = 0u64;
     while n < a.programs && started.elapsed() < budget {
         n += 1;
-        let len = (rng.next() % (a.max_len + 1)) as usize;
-        let data: Vec<u8> = (0..len).map(|_| rng.next() as u8).collect();
+        let len = (rng.next_u64() % (a.max_len + 1)) as usize;
+        let data: Vec<u8> = (0..len).map(|_| rng.next_u64() as u8).collect();
         for (k, &std) in stds.iter().enumerate() {
             let (total, violations) = (&mut totals[k], &mut violations[k]);
             match catch_unwind(AssertUnwindSafe(|| fuzz::run_bytes(&data, &options(std)))) {

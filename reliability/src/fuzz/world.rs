@@ -38,6 +38,7 @@ use abi3::{Abi, GUARD, GUARD_PTR, Refs, var_type};
 use core::ffi::{c_char, c_int, c_void};
 use fmi_abi::fmi2::CallbackFunctions;
 use fmi2_import::VarType;
+use octorotor::splitmix::SplitMix64;
 use std::collections::{HashMap, HashSet};
 use std::ffi::{CStr, CString};
 use std::fmt::Write as _;
@@ -184,21 +185,14 @@ enum Pred {
     Any,
 }
 
-/// A SplitMix64 stream (the `Run` macro's inputs).
-struct Mix(u64);
+/// The `Run` macro's inputs: a SplitMix64 stream, with a symmetric draw in [-1, 1).
+struct Mix(SplitMix64);
 impl Mix {
     fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.next_u64()
     }
     fn sym(&mut self) -> f64 {
-        2.0 * self.unit() - 1.0
+        2.0 * self.0.unit() - 1.0
     }
 }
 
@@ -765,7 +759,7 @@ impl<'h> World<'h> {
             Blob::Empty { null: false } => (Some(Vec::new()), 0),
             Blob::NullWithLen(n) => (None, *n as usize),
             Blob::Random(n, seed) => {
-                let mut m = Mix(*seed);
+                let mut m = Mix(SplitMix64(*seed));
                 let mut v: Vec<u8> = (0..*n).map(|_| m.next() as u8).collect();
                 if v.len() >= 8 && m.next().is_multiple_of(2) {
                     v[..8].copy_from_slice(b"FMI2STAT");
@@ -1942,7 +1936,7 @@ impl<'h> World<'h> {
             .map(|v| v.vr)
             .collect();
         let (outputs_picks, _) = self.picks_of(w, &outputs);
-        let mut rng = Mix(seed);
+        let mut rng = Mix(SplitMix64(seed));
         let mut src_bytes = [0u8; 64];
         for _ in 0..steps {
             if self.inst(w, s).sh.m != M::StepComplete {
