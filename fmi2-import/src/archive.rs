@@ -16,11 +16,13 @@ use crate::error::Error;
 /// The file at the archive's root that every FMU has.
 pub const MODEL_DESCRIPTION: &str = "modelDescription.xml";
 
-/// Unpacks `fmu` into a new temporary directory (removed when the `TempDir` drops).
+/// Unpacks `fmu` into a new temporary directory (removed when the `TempDir` drops), without
+/// the binaries of platforms other than `platform` (this build's folder under `binaries/`:
+/// [`PLATFORM`] for FMI 2.0, the platform tuple for FMI 3.0).
 ///
 /// Reading errors of the archive itself (truncated data, bad CRC, unsupported method) are
 /// [`Error::Zip`]; errors writing the unpacked files are [`Error::Io`].
-pub fn unpack(fmu: &Path) -> Result<TempDir, Error> {
+pub fn unpack(fmu: &Path, platform: &str) -> Result<TempDir, Error> {
     let zip_error = |source| Error::Zip {
         path: fmu.to_owned(),
         source,
@@ -53,6 +55,9 @@ pub fn unpack(fmu: &Path) -> Result<TempDir, Error> {
                 "entry `{name}` would be unpacked outside the FMU's directory"
             )))));
         };
+        if for_another_platform(&relative, platform) {
+            continue;
+        }
         let target = dir.path().join(relative);
         if entry.is_dir() {
             std::fs::create_dir_all(&target).map_err(io_error(target.clone()))?;
@@ -138,9 +143,18 @@ pub fn load(binary: &Path) -> Result<Library, Error> {
     }
 }
 
+/// `binaries/<platform>/…` of a platform other than this build's: not unpacked, as nothing
+/// here loads it (the Windows DLLs in a two-platform archive were two thirds of the time
+/// `octoftc run` spent opening its FMUs, callgrind).
+fn for_another_platform(relative: &Path, platform: &str) -> bool {
+    let mut parts = relative.components();
+    parts.next().is_some_and(|c| c.as_os_str() == "binaries")
+        && parts.next().is_some_and(|c| c.as_os_str() != platform)
+}
+
 /// The platform folder under `binaries/` for this build (FMI 2.0 §2.3 names:
 /// `linux64`, `darwin64`, `win64`, …).
-pub(crate) const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
     "linux64"
 } else if cfg!(all(target_os = "linux", target_arch = "x86")) {
     "linux32"
@@ -201,6 +215,16 @@ mod tests {
             "file:///tmp/a%20b/r%C3%A9sum%C3%A9/resources"
         );
         assert_eq!(file_uri(Path::new("/x/y")), "file:///x/y");
+    }
+
+    #[test]
+    fn only_this_platforms_binaries_are_unpacked() {
+        let skipped = |p: &str| super::for_another_platform(Path::new(p), PLATFORM);
+        assert!(!skipped(&binary_entry("lag")));
+        assert!(skipped("binaries/plan9/lag.so"));
+        assert!(!skipped("binaries"));
+        assert!(!skipped("resources/binaries/x"));
+        assert!(!skipped(MODEL_DESCRIPTION));
     }
 
     #[test]

@@ -10,7 +10,9 @@ use quick_xml::XmlVersion;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
 
-use crate::error::DescriptionError;
+use std::path::Path;
+
+use crate::error::{DescriptionError, Error};
 
 /// One element: its name, attributes in document order, child elements, and 1-based line.
 #[derive(Debug)]
@@ -178,6 +180,23 @@ fn element_from(start: &BytesStart<'_>, line: usize) -> Result<Element, Descript
     })
 }
 
+/// Reads the modelDescription.xml at `path` and parses it with `parse`; a parse error is an
+/// [`Error::Description`] naming the file as `shown` (e.g. `plant.fmu/modelDescription.xml`).
+pub fn read_description<T>(
+    path: &Path,
+    shown: impl std::fmt::Display,
+    parse: impl FnOnce(&str) -> Result<T, DescriptionError>,
+) -> Result<T, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    parse(&text).map_err(|source| Error::Description {
+        file: shown.to_string(),
+        source: Box::new(source),
+    })
+}
+
 // ---------------------------------------------------------------------------------------
 // Attribute helpers: each error names the element, the attribute and the line.
 // ---------------------------------------------------------------------------------------
@@ -266,6 +285,21 @@ pub fn optional_real(e: &Element, attribute: &str) -> Result<Option<f64>, Descri
             .map(Some)
             .ok_or_else(|| invalid(e, attribute, v, REAL)),
     }
+}
+
+/// `modelIdentifier` of `<CoSimulation>`: it names a file, so anything that could leave
+/// `binaries/<platform>/` (a path separator, a leading dot, nothing) is refused.
+pub fn model_identifier(cs: &Element) -> Result<&str, DescriptionError> {
+    let id = required(cs, "modelIdentifier")?;
+    if id.is_empty() || id.contains(['/', '\\']) || id.starts_with('.') {
+        return Err(invalid(
+            cs,
+            "modelIdentifier",
+            id,
+            "a plain file name (no path separators)",
+        ));
+    }
+    Ok(id)
 }
 
 /// An optional attribute with one of an enumeration's spellings (`expected` lists them).

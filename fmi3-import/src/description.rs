@@ -233,30 +233,21 @@ impl ModelDescription {
         from_root(&xml::parse(text)?)
     }
 
-    /// Reads and parses a `modelDescription.xml` file.
+    /// Reads and parses a `modelDescription.xml` file (errors as `fmi2_import`'s).
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| {
-            Error::Open(fmi2_import::Error::Io {
-                path: path.to_owned(),
-                source,
-            })
-        })?;
-        Self::parse(&text).map_err(|source| Error::Description {
-            file: path.display().to_string(),
-            source: Box::new(source),
-        })
+        Ok(xml::read_description(path, path.display(), Self::parse)?)
     }
 
     /// The variable with this name; an unknown name suggests close ones.
     pub fn variable(&self, name: &str) -> Result<&Variable, Error> {
         match self.by_name.get(name) {
             Some(&i) => Ok(&self.variables[i]),
-            None => Err(Error::UnknownVariable {
+            None => Err(Error::Shared(fmi2_import::Error::UnknownVariable {
                 name: name.to_owned(),
                 model: self.model_name.clone(),
                 suggestions: nearest_names(name, self.variables.iter().map(|v| v.name.as_str())),
-            }),
+            })),
         }
     }
 
@@ -272,8 +263,7 @@ impl ModelDescription {
             Ok(v.value_reference)
         } else {
             Err(Error::WrongType {
-                name: name.to_owned(),
-                model: self.model_name.clone(),
+                variable: format!("`{name}` of model `{}`", self.model_name),
                 expected,
                 found: v.var_type(),
             })
@@ -322,17 +312,7 @@ fn from_root(root: &Element) -> Result<ModelDescription, DescriptionError> {
         });
     };
     let co_simulation = parse_co_simulation(cs)?;
-    let default_experiment = root
-        .child("DefaultExperiment")
-        .map(|e| -> Result<_, DescriptionError> {
-            Ok(DefaultExperiment {
-                start_time: optional_real(e, "startTime")?,
-                stop_time: optional_real(e, "stopTime")?,
-                tolerance: optional_real(e, "tolerance")?,
-                step_size: optional_real(e, "stepSize")?,
-            })
-        })
-        .transpose()?;
+    let default_experiment = DefaultExperiment::of(root)?;
 
     let mut elements: Vec<&Element> = Vec::new();
     if let Some(mv) = root.child("ModelVariables") {
@@ -422,19 +402,7 @@ fn from_root(root: &Element) -> Result<ModelDescription, DescriptionError> {
 }
 
 fn parse_co_simulation(cs: &Element) -> Result<CoSimulation, DescriptionError> {
-    let model_identifier = required(cs, "modelIdentifier")?;
-    // The identifier names a file: refuse anything that could leave binaries/<tuple>/.
-    if model_identifier.is_empty()
-        || model_identifier.contains(['/', '\\'])
-        || model_identifier.starts_with('.')
-    {
-        return Err(invalid(
-            cs,
-            "modelIdentifier",
-            model_identifier,
-            "a plain file name (no path separators)",
-        ));
-    }
+    let model_identifier = xml::model_identifier(cs)?;
     Ok(CoSimulation {
         model_identifier: model_identifier.to_owned(),
         needs_execution_tool: flag(cs, "needsExecutionTool")?,

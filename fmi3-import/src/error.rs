@@ -1,28 +1,24 @@
 //! The importer's [`Error`]. A failed call is `fmi2_import`'s [`CallError`] (the FMI 3.0
 //! statuses have the values of FMI 2.0's and are spelled `fmi3…` for `fmi3…` functions), and
-//! reading the archive fails with `fmi2_import`'s errors (the archive is unpacked by its code).
+//! the errors both importers share are `fmi2_import::Error` values ([`Error::Shared`]).
 
 use std::path::PathBuf;
 
-use fmi2_import::{CallError, DescriptionError, LogMessage};
+use fmi2_import::{CallError, LogMessage};
 
 use crate::description::{ValueReference, VarType};
 
 /// Everything that can go wrong opening an FMI 3.0 FMU or using it.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// Reading or unpacking the archive failed (I/O, not a zip, no modelDescription.xml), or
-    /// `dlopen` failed.
+    /// An error of a kind both importers share, as `fmi2_import` reports it: reading or
+    /// unpacking the archive (I/O, not a zip, no modelDescription.xml), modelDescription.xml
+    /// malformed or not FMI 3.0 Co-Simulation (naming file, element, attribute and line),
+    /// `dlopen`, an unknown
+    /// variable name (with suggestions), a second instance of a once-per-process model, a
+    /// state used with another instance, a NUL byte in a string.
     #[error(transparent)]
-    Open(#[from] fmi2_import::Error),
-    /// `modelDescription.xml` is malformed or not FMI 3.0 Co-Simulation.
-    #[error("{file}: {source}")]
-    Description {
-        /// `<fmu>/modelDescription.xml`, or the file read.
-        file: String,
-        /// What is wrong, naming element, attribute and line.
-        source: Box<DescriptionError>,
-    },
+    Shared(#[from] fmi2_import::Error),
     /// No binary for this platform in the archive.
     #[error(
         "FMU `{fmu}` has no binary `{entry}` for this platform (model identifier `{model_identifier}`; the archive has {})",
@@ -44,7 +40,7 @@ pub enum Error {
         /// The shared library.
         path: PathBuf,
         /// Which symbol.
-        source: crate::abi::MissingSymbol,
+        source: fmi_abi::MissingSymbol,
     },
     /// `fmi3GetVersion` answers something other than 3.x.
     #[error("`{path}` is not an FMI 3.0 binary: fmi3GetVersion() returned \"{version}\"")]
@@ -65,14 +61,6 @@ pub enum Error {
         /// What the FMU logged meanwhile.
         messages: Vec<LogMessage>,
     },
-    /// `canBeInstantiatedOnlyOncePerProcess="true"` and an instance exists.
-    #[error(
-        "model `{model_identifier}` declares canBeInstantiatedOnlyOncePerProcess and already has a live instance"
-    )]
-    OnlyOncePerProcess {
-        /// `CoSimulation/@modelIdentifier`.
-        model_identifier: String,
-    },
     /// An FMI call returned `fmi3Discard`, `fmi3Error` or `fmi3Fatal`.
     #[error(transparent)]
     Call(#[from] CallError),
@@ -84,19 +72,6 @@ pub enum Error {
         /// The capability flag.
         flag: &'static str,
     },
-    /// No variable of that name.
-    #[error(
-        "model `{model}` has no variable `{name}`{}",
-        suggestions_text(suggestions)
-    )]
-    UnknownVariable {
-        /// The name asked for.
-        name: String,
-        /// `modelName`.
-        model: String,
-        /// Up to three similar names.
-        suggestions: Vec<String>,
-    },
     /// No variable with that value reference.
     #[error("model `{model}` has no variable with value reference {vr}")]
     UnknownValueReference {
@@ -106,25 +81,14 @@ pub enum Error {
         model: String,
     },
     /// The variable exists with another type.
-    #[error("variable `{name}` of model `{model}` is {found}, not {expected}")]
+    #[error("variable {variable} is {found}, not {expected}")]
     WrongType {
-        /// The name.
-        name: String,
-        /// `modelName`.
-        model: String,
-        /// The type asked for.
+        /// `` `name` of model `modelName` ``.
+        variable: String,
+        /// The type asked for; the declared type.
         expected: VarType,
-        /// The declared type.
+        #[allow(missing_docs)]
         found: VarType,
-    },
-    /// An [`FmuState`](crate::FmuState) used with an instance that did not make it.
-    #[error("this FMU state belongs to another instance")]
-    ForeignState,
-    /// A string for the FMU contains a NUL byte.
-    #[error("{what} contains a NUL byte")]
-    NulInString {
-        /// Which argument.
-        what: &'static str,
     },
 }
 
@@ -134,14 +98,5 @@ fn messages_text(messages: &[LogMessage]) -> String {
     } else {
         let texts: Vec<String> = messages.iter().map(|m| m.message.clone()).collect();
         format!(": {}", texts.join(" | "))
-    }
-}
-
-fn suggestions_text(suggestions: &[String]) -> String {
-    if suggestions.is_empty() {
-        String::new()
-    } else {
-        let quoted: Vec<String> = suggestions.iter().map(|s| format!("`{s}`")).collect();
-        format!(" (did you mean {}?)", quoted.join(", "))
     }
 }

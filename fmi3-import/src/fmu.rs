@@ -9,10 +9,11 @@ use fmi2_import::archive::{self, MODEL_DESCRIPTION};
 use libloading::Library;
 use tempfile::TempDir;
 
-use crate::abi::Functions;
 use crate::description::{ModelDescription, ValueReference, VarType};
 use crate::error::Error;
 use crate::instance::{Instance, InstanceOptions};
+use fmi_abi::AsDeclared;
+use fmi_abi::fmi3::Functions;
 
 /// The FMI 3.0 platform tuple of this build (FMI 3.0 §2.5.1.1): the `binaries/` folder loaded.
 pub const PLATFORM: &str = if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
@@ -48,7 +49,7 @@ pub struct Fmu {
 
 /// Field order is drop order: the table, the library (dlclose), then the directory.
 pub(crate) struct Shared {
-    pub functions: Functions,
+    pub functions: Functions<AsDeclared>,
     _library: Library,
     pub description: ModelDescription,
     pub path: PathBuf,
@@ -61,20 +62,18 @@ pub(crate) struct Shared {
 
 impl Fmu {
     /// Unpacks, parses and loads an FMI 3.0 Co-Simulation `.fmu`. Each way this fails names
-    /// the file, element, attribute or symbol: [`Error::Open`] (I/O, zip, no
-    /// modelDescription.xml, `dlopen`), [`Error::Description`], [`Error::MissingBinary`],
+    /// the file, element, attribute or symbol: [`Error::Shared`] (I/O, zip, no
+    /// modelDescription.xml, a bad modelDescription.xml, `dlopen`), [`Error::MissingBinary`],
     /// [`Error::MissingSymbol`], [`Error::IncompatibleBinary`].
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu, Error> {
         let path = path.as_ref();
-        let dir = archive::unpack(path)?;
+        let dir = archive::unpack(path, PLATFORM)?;
         let md_path = dir.path().join(MODEL_DESCRIPTION);
-        let description = ModelDescription::from_file(&md_path).map_err(|e| match e {
-            Error::Description { source, .. } => Error::Description {
-                file: format!("{}/{MODEL_DESCRIPTION}", path.display()),
-                source,
-            },
-            other => other,
-        })?;
+        let description = fmi2_import::xml::read_description(
+            &md_path,
+            format_args!("{}/{MODEL_DESCRIPTION}", path.display()),
+            ModelDescription::parse,
+        )?;
 
         let id = &description.co_simulation.model_identifier;
         let entry = binary_entry(id);
@@ -91,9 +90,11 @@ impl Fmu {
         // SAFETY: an FMI 3.0 binary by its modelDescription.xml; the table is dropped before
         // the library (field order of `Shared`).
         let functions =
-            unsafe { Functions::resolve(&library) }.map_err(|source| Error::MissingSymbol {
-                path: binary.clone(),
-                source,
+            unsafe { Functions::<AsDeclared>::resolve(&library) }.map_err(|source| {
+                Error::MissingSymbol {
+                    path: binary.clone(),
+                    source,
+                }
             })?;
         // SAFETY: fmi3GetVersion returns a static string.
         let version = unsafe { c_text((functions.get_version)()) };
@@ -104,7 +105,8 @@ impl Fmu {
             });
         }
 
-        let no_nul = |what, s: &str| CString::new(s).map_err(|_| Error::NulInString { what });
+        let no_nul =
+            |what, s: &str| CString::new(s).map_err(|_| fmi2_import::Error::NulInString { what });
         let token = no_nul("the instantiation token", &description.instantiation_token)?;
         // FMI 3.0 passes a native path with a trailing separator (not a URI as FMI 2.0 did).
         let mut resources = dir.path().join("resources").display().to_string();

@@ -7,10 +7,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use fmi2_import::{CallError, Echo, LogBuffer, LogMessage, Outcome, Status};
 
-use crate::abi::{self, Functions};
-use crate::description::{ModelDescription, ValueReference};
+use crate::description::ValueReference;
 use crate::error::Error;
 use crate::fmu::Fmu;
+use fmi_abi::AsDeclared;
+use fmi_abi::fmi3::{self as abi, Functions};
 
 /// How to create an instance.
 #[derive(Debug, Clone)]
@@ -130,11 +131,11 @@ impl Instance {
     pub(crate) fn new(fmu: &Fmu, name: &str, options: &InstanceOptions) -> Result<Self, Error> {
         let shared = &fmu.shared;
         let cs = &shared.description.co_simulation;
-        let name_c = CString::new(name).map_err(|_| Error::NulInString {
+        let name_c = CString::new(name).map_err(|_| fmi2_import::Error::NulInString {
             what: "the instance name",
         })?;
         let token = match &options.instantiation_token {
-            Some(t) => CString::new(t.as_str()).map_err(|_| Error::NulInString {
+            Some(t) => CString::new(t.as_str()).map_err(|_| fmi2_import::Error::NulInString {
                 what: "the instantiation token",
             })?,
             None => shared.token.clone(),
@@ -142,16 +143,16 @@ impl Instance {
         let previous = shared.live_instances.fetch_add(1, Ordering::AcqRel);
         if cs.can_be_instantiated_only_once_per_process && previous > 0 {
             shared.live_instances.fetch_sub(1, Ordering::AcqRel);
-            return Err(Error::OnlyOncePerProcess {
+            return Err(Error::Shared(fmi2_import::Error::OnlyOncePerProcess {
                 model_identifier: cs.model_identifier.clone(),
-            });
+            }));
         }
         let log = Arc::new(LogBuffer::new(options.max_messages, options.echo.clone()));
         let env = Box::into_raw(Box::new(LogEnv {
             buffer: log.clone(),
             instance: name.to_owned(),
         }));
-        let logger: abi::LogMessageCallback = if options.no_logger {
+        let logger: Option<abi::LogMessageCallback> = if options.no_logger {
             None
         } else {
             Some(log_message)
@@ -201,28 +202,13 @@ impl Instance {
     }
 
     #[inline(always)]
-    fn f(&self) -> &Functions {
+    fn f(&self) -> &Functions<AsDeclared> {
         &self.fmu.shared.functions
     }
 
     #[inline(always)]
     fn check(&self, raw: c_int, function: &'static str, mark: u64) -> Result<Outcome, CallError> {
-        match raw {
-            0 => Ok(Outcome::Ok),
-            1 => Ok(Outcome::Warning),
-            _ => Err(self.call_error(raw, function, mark)),
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn call_error(&self, raw: c_int, function: &'static str, mark: u64) -> CallError {
-        CallError {
-            function,
-            status: Status::from_raw(raw),
-            instance: self.name.clone(),
-            messages: self.log.since(mark),
-        }
+        self.log.check(raw, function, &self.name, mark)
     }
 
     /// The instance name.
@@ -230,24 +216,15 @@ impl Instance {
         &self.name
     }
 
-    /// The FMU this instance belongs to.
+    /// The FMU this instance belongs to; its description is `fmu().description()`.
     pub fn fmu(&self) -> &Fmu {
         &self.fmu
     }
 
-    /// Shorthand for `self.fmu().description()`.
-    pub fn description(&self) -> &ModelDescription {
-        &self.fmu.shared.description
-    }
-
-    /// A copy of the messages collected so far.
-    pub fn messages(&self) -> Vec<LogMessage> {
-        self.log.snapshot()
-    }
-
-    /// The messages collected so far, removing them.
-    pub fn take_messages(&mut self) -> Vec<LogMessage> {
-        self.log.take()
+    /// The messages the FMU logged (the last `max_messages`): `log().snapshot()` copies them,
+    /// `log().take()` removes them.
+    pub fn log(&self) -> &LogBuffer {
+        &self.log
     }
 
     /// `fmi3SetDebugLogging`; an empty `categories` means all.
@@ -562,7 +539,7 @@ impl Instance {
     // ----- FMU states ------------------------------------------------------------------
 
     fn require(&self, serialize: bool, function: &'static str) -> Result<(), Error> {
-        let cs = &self.description().co_simulation;
+        let cs = &self.fmu.description().co_simulation;
         let (flag, claimed) = if serialize {
             ("canSerializeFMUState", cs.can_serialize_fmu_state)
         } else {
@@ -579,7 +556,7 @@ impl Instance {
         if state.owner == self.id && self.states.contains(&state.ptr) {
             Ok(())
         } else {
-            Err(Error::ForeignState)
+            Err(Error::Shared(fmi2_import::Error::ForeignState))
         }
     }
 
@@ -692,7 +669,7 @@ impl std::fmt::Debug for Instance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Instance")
             .field("name", &self.name)
-            .field("model", &self.description().model_name)
+            .field("model", &self.fmu.description().model_name)
             .field("live_states", &self.states.len())
             .finish_non_exhaustive()
     }
@@ -701,6 +678,6 @@ impl std::fmt::Debug for Instance {
 fn c_strings(values: &[&str], what: &'static str) -> Result<Vec<CString>, Error> {
     values
         .iter()
-        .map(|v| CString::new(*v).map_err(|_| Error::NulInString { what }))
+        .map(|v| CString::new(*v).map_err(|_| fmi2_import::Error::NulInString { what }.into()))
         .collect()
 }

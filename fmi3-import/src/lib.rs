@@ -8,7 +8,7 @@
 //!   [`ModelDescription`] (`Float64`, `Int32`, `Boolean`, `String`, `Enumeration` variables,
 //!   `<Dimension>` arrays, `instantiationToken`, causality / variability / initial), loads
 //!   `binaries/<x86_64-linux|aarch64-linux|x86_64-windows|…>/<id>.<so|dll|dylib>` for the host
-//!   ([`PLATFORM`]) and resolves the FMI 3.0 function table. Each failure names the file,
+//!   ([`PLATFORM`]) and resolves the FMI 3.0 function table (`fmi_abi::fmi3::Functions<AsDeclared>`). Each failure names the file,
 //!   element, attribute or symbol.
 //! * [`Instance`]: `fmi3InstantiateCoSimulation` (the token of the description, or one given),
 //!   initialization with tolerance and stop time, [`Instance::do_step`] with its out-arguments
@@ -37,7 +37,6 @@
 
 #![warn(missing_docs)]
 
-mod abi;
 mod description;
 mod error;
 mod fmu;
@@ -54,16 +53,13 @@ pub use fmi2_import::{
 pub use fmu::{Fmu, PLATFORM, binary_entry};
 pub use instance::{FmuState, Instance, InstanceOptions, StepResult};
 
-#[cfg(test)]
-mod tests {
-    fn send_sync<T: Send + Sync>() {}
-    fn send<T: Send>() {}
-
-    #[test]
-    fn thread_safety_markers() {
-        send_sync::<super::Fmu>();
-        send_sync::<super::Error>();
-        send::<super::Instance>();
-        send::<super::FmuState>();
-    }
-}
+// The threading contract, checked at compile time: `Fmu` may be shared, an `Instance` (and
+// its states) moved to another thread but not shared.
+const _: () = {
+    const fn shared<T: Send + Sync>() {}
+    const fn movable<T: Send>() {}
+    shared::<Fmu>();
+    shared::<Error>();
+    movable::<Instance>();
+    movable::<FmuState>();
+};

@@ -507,7 +507,7 @@ fn set_parameters2(instance: &mut fmi2_import::Instance, values: &[(String, Valu
 fn set_parameters3(instance: &mut fmi3::Instance, values: &[(String, Value)]) -> Result<()> {
     let mut arrays: Vec<(String, Vec<f64>)> = Vec::new();
     for (name, value) in values {
-        let d = instance.description();
+        let d = instance.fmu().description();
         let context = || format!("`{name}` = {value}");
         if let (base, Some(i)) = split_element(name) {
             let v = d.variable(base).with_context(context)?;
@@ -563,6 +563,7 @@ fn set_parameters3(instance: &mut fmi3::Instance, values: &[(String, Value)]) ->
     }
     for (base, values) in &arrays {
         let vr = instance
+            .fmu()
             .description()
             .vr_typed(base, fmi3::VarType::Float64)?;
         instance

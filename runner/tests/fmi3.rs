@@ -80,6 +80,10 @@ fn run_through_fmi3_equals_fmi2_bit_for_bit_for_every_controller() {
             m3["run"]["plant_fmu"].as_str().unwrap().contains("fmi3"),
             "{c}: the FMI 3.0 archive ran"
         );
+        // Two 40 MB traces a controller: keep only one pair on disk at a time.
+        for d in [&d2, &d3] {
+            std::fs::remove_dir_all(d).unwrap();
+        }
     }
 }
 
