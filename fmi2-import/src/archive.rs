@@ -154,7 +154,7 @@ pub fn load(binary: &Path) -> Result<Library, Error> {
 
 /// The platform folder under `binaries/` for this build (FMI 2.0 §2.3 names:
 /// `linux64`, `darwin64`, `win64`, …).
-pub(crate) const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
     "linux64"
 } else if cfg!(all(target_os = "linux", target_arch = "x86")) {
     "linux32"

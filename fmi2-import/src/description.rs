@@ -79,6 +79,22 @@ pub struct DefaultExperiment {
     pub step_size: Option<f64>,
 }
 
+impl DefaultExperiment {
+    /// The `<DefaultExperiment>` child of `root`, if any (the same element in FMI 2.0 and 3.0).
+    pub fn of(root: &Element) -> Result<Option<Self>, DescriptionError> {
+        root.child("DefaultExperiment")
+            .map(|e| {
+                Ok(DefaultExperiment {
+                    start_time: optional_real(e, "startTime")?,
+                    stop_time: optional_real(e, "stopTime")?,
+                    tolerance: optional_real(e, "tolerance")?,
+                    step_size: optional_real(e, "stepSize")?,
+                })
+            })
+            .transpose()
+    }
+}
+
 /// One `<ScalarVariable>`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScalarVariable {
@@ -343,15 +359,7 @@ impl ModelDescription {
 
     /// Reads and parses a `modelDescription.xml` file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, Error> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        Self::parse(&text).map_err(|source| Error::Description {
-            file: path.display().to_string(),
-            source: Box::new(source),
-        })
+        xml::read_description(path.as_ref(), path.as_ref().display(), Self::parse)
     }
 
     /// The variable with this name.
@@ -539,17 +547,7 @@ fn from_root(root: &Element) -> Result<ModelDescription, DescriptionError> {
         None => return Err(DescriptionError::NoCoSimulation { model_name }),
     };
 
-    let default_experiment = root
-        .child("DefaultExperiment")
-        .map(|e| -> Result<_, DescriptionError> {
-            Ok(DefaultExperiment {
-                start_time: optional_real(e, "startTime")?,
-                stop_time: optional_real(e, "stopTime")?,
-                tolerance: optional_real(e, "tolerance")?,
-                step_size: optional_real(e, "stepSize")?,
-            })
-        })
-        .transpose()?;
+    let default_experiment = DefaultExperiment::of(root)?;
 
     let type_units = parse_type_definitions(root)?;
 
@@ -602,19 +600,7 @@ fn from_root(root: &Element) -> Result<ModelDescription, DescriptionError> {
 }
 
 fn parse_co_simulation(cs: &Element) -> Result<CoSimulation, DescriptionError> {
-    let model_identifier = required(cs, "modelIdentifier")?;
-    // The identifier names a file: refuse anything that could leave binaries/<platform>/.
-    if model_identifier.is_empty()
-        || model_identifier.contains(['/', '\\'])
-        || model_identifier.starts_with('.')
-    {
-        return Err(invalid(
-            cs,
-            "modelIdentifier",
-            model_identifier,
-            "a plain file name (no path separators)",
-        ));
-    }
+    let model_identifier = xml::model_identifier(cs)?;
     Ok(CoSimulation {
         model_identifier: model_identifier.to_owned(),
         needs_execution_tool: flag(cs, "needsExecutionTool")?,

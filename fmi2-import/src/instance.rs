@@ -191,22 +191,7 @@ impl Instance {
         function: &'static str,
         mark: u64,
     ) -> Result<Outcome, CallError> {
-        match raw {
-            0 => Ok(Outcome::Ok),
-            1 => Ok(Outcome::Warning),
-            _ => Err(self.call_error(raw, function, mark)),
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn call_error(&self, raw: RawStatus, function: &'static str, mark: u64) -> CallError {
-        CallError {
-            function,
-            status: Status::from_raw(raw),
-            instance: self.name.clone(),
-            messages: self.log.since(mark),
-        }
+        self.log.check(raw, function, &self.name, mark)
     }
 
     /// The name given to `fmi2Instantiate`.

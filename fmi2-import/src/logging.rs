@@ -11,7 +11,7 @@ use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use crate::error::Status;
+use crate::error::{CallError, Outcome, Status};
 
 /// One message an FMU passed to its logger, already formatted.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -103,6 +103,41 @@ impl LogBuffer {
             queue.pop_front();
         }
         queue.push_back((seq, message));
+    }
+
+    /// Maps a returned status for `instance`: `Ok` for OK (0) and Warning (1), else the
+    /// [`CallError`] with what the FMU logged since `mark` (the same values in FMI 2.0 and 3.0,
+    /// so both importers check their calls here).
+    #[inline(always)]
+    pub fn check(
+        &self,
+        raw: c_int,
+        function: &'static str,
+        instance: &str,
+        mark: u64,
+    ) -> Result<Outcome, CallError> {
+        match raw {
+            0 => Ok(Outcome::Ok),
+            1 => Ok(Outcome::Warning),
+            _ => Err(self.call_error(raw, function, instance, mark)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn call_error(
+        &self,
+        raw: c_int,
+        function: &'static str,
+        instance: &str,
+        mark: u64,
+    ) -> CallError {
+        CallError {
+            function,
+            status: Status::from_raw(raw),
+            instance: instance.to_owned(),
+            messages: self.since(mark),
+        }
     }
 
     /// The messages stored since [`mark`](Self::mark) returned `mark`.

@@ -103,12 +103,7 @@ impl Shard {
 }
 
 /// SplitMix64's output function (Steele, Lea & Flood 2014): a bijective 64-bit mixer.
-pub fn mix64(x: u64) -> u64 {
-    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+pub use octorotor::splitmix::mix64;
 
 /// The seed of Monte-Carlo run `i` of a sweep seeded with `k`.
 pub fn run_seed(k: u64, i: usize) -> u64 {
