@@ -12,9 +12,10 @@
 //!    `file:///C:/…`; a resource location under a folder with spaces and non-ASCII letters)
 //!    and the hostile-input cases through the win64 DLLs; the seeded call-sequence fuzzer
 //!    against the win64 DLLs, 0 violations.
-//! 5. `octoftc.exe run` of `actuator_sensor` with every controller and one `octoftc.exe paper`,
-//!    through the win64 DLLs, against the same commands of the Linux runner through the
-//!    linux64 binaries: every metric within [`TOLERANCE`], the largest difference printed.
+//! 5. `octoftc.exe run` of `actuator_sensor` with every controller, through the FMI 2.0 archives
+//!    (`binaries/win64`) and again through the FMI 3.0 ones (`binaries/x86_64-windows`), and one
+//!    `octoftc.exe paper`, against the same commands of the Linux runner through the Linux
+//!    binaries: every metric within [`TOLERANCE`], the largest difference printed.
 
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
@@ -270,7 +271,12 @@ pub fn run(root: &Path) -> Result<()> {
         fuzz_started.elapsed().as_secs_f64()
     );
 
-    let fmu_args = |windows: bool| -> Vec<String> {
+    // The FMI 3.0 archives of the same binaries (x86_64-linux and x86_64-windows folders).
+    let fmi3_fmus: Vec<PathBuf> = fmus::FMUS
+        .iter()
+        .map(|f| fmus::fmi3_archive(root, f.model_identifier))
+        .collect();
+    let fmu_args = |fmus: &[PathBuf], windows: bool| -> Vec<String> {
         let p = |f: &Path| {
             if windows {
                 windows_path(f)
@@ -285,11 +291,11 @@ pub fn run(root: &Path) -> Result<()> {
             p(&fmus[1]),
         ]
     };
-    let both = |args: &[String], out: &str| -> Result<(PathBuf, PathBuf)> {
+    let both = |args: &[String], fmus: &[PathBuf], out: &str| -> Result<(PathBuf, PathBuf)> {
         let linux_out = scratch.path().join(format!("linux-{out}"));
         let windows_out = scratch.path().join(format!("windows-{out}"));
         let mut linux_args = args.to_vec();
-        linux_args.extend(fmu_args(false));
+        linux_args.extend(fmu_args(fmus, false));
         linux_args.extend(["--out".into(), linux_out.display().to_string()]);
         let o = Command::new(&linux_octoftc).args(&linux_args).output()?;
         if !o.status.success() {
@@ -300,7 +306,7 @@ pub fn run(root: &Path) -> Result<()> {
             );
         }
         let mut windows_args = args.to_vec();
-        windows_args.extend(fmu_args(true));
+        windows_args.extend(fmu_args(fmus, true));
         windows_args.extend(["--out".into(), windows_path(&windows_out)]);
         let font = windows_path(Path::new("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"));
         wine.run(&octoftc_exe, &windows_args, &[("OCTOFTC_FONT", font)])?;
@@ -311,37 +317,44 @@ pub fn run(root: &Path) -> Result<()> {
     };
 
     let mut overall = Agreement::new();
-    for controller in CONTROLLERS {
-        let args: Vec<String> = [
-            "run",
-            "--scenario",
-            "actuator_sensor",
-            "--controller",
-            controller,
-            "--trace-every",
-            "0",
-        ]
-        .map(String::from)
-        .to_vec();
-        let (l, w) = both(&args, controller)?;
-        let agreement = compare::json(
-            &read(l.join("metrics.json"))?,
-            &read(w.join("metrics.json"))?,
-            TOLERANCE,
-            &FILE_LOCATIONS,
-        )
-        .with_context(|| {
-            format!("metrics.json of actuator_sensor / {controller}: Windows against Linux")
-        })?;
-        println!(
-            "wine run actuator_sensor/{controller}: {} metrics, {}",
-            agreement.numbers,
-            agreement.describe()
-        );
-        overall.merge(&agreement);
+    // Every controller through the FMI 2.0 pair, then through the FMI 3.0 pair (the runner
+    // reads the standard from each archive).
+    for (standard, pair) in [("FMI 2.0", &fmus), ("FMI 3.0", &fmi3_fmus)] {
+        for controller in CONTROLLERS {
+            let args: Vec<String> = [
+                "run",
+                "--scenario",
+                "actuator_sensor",
+                "--controller",
+                controller,
+                "--trace-every",
+                "0",
+            ]
+            .map(String::from)
+            .to_vec();
+            let out = format!("{controller}-{}", standard.replace([' ', '.'], ""));
+            let (l, w) = both(&args, pair, &out)?;
+            let agreement = compare::json(
+                &read(l.join("metrics.json"))?,
+                &read(w.join("metrics.json"))?,
+                TOLERANCE,
+                &FILE_LOCATIONS,
+            )
+            .with_context(|| {
+                format!(
+                    "metrics.json of actuator_sensor / {controller} ({standard}): Windows against Linux"
+                )
+            })?;
+            println!(
+                "wine run actuator_sensor/{controller} ({standard}): {} metrics, {}",
+                agreement.numbers,
+                agreement.describe()
+            );
+            overall.merge(&agreement);
+        }
     }
     let paper_started = Instant::now();
-    let (l, w) = both(&["paper".into()], "paper")?;
+    let (l, w) = both(&["paper".into()], &fmus, "paper")?;
     for file in ["metrics.csv", "claims.json"] {
         let (a, b) = (read(l.join(file))?, read(w.join(file))?);
         let agreement = if file.ends_with(".csv") {
@@ -358,7 +371,7 @@ pub fn run(root: &Path) -> Result<()> {
         overall.merge(&agreement);
     }
     println!(
-        "wine figures: octoftc.exe through the win64 DLLs against octoftc through linux64: {} numbers, {} (tolerance {TOLERANCE:e}); paper {:.1} s; stage {:.0} s",
+        "wine figures: octoftc.exe through the win64 DLLs (FMI 2.0 and 3.0 archives) against octoftc through the Linux binaries: {} numbers, {} (tolerance {TOLERANCE:e}); paper {:.1} s; stage {:.0} s",
         overall.numbers,
         overall.describe(),
         paper_started.elapsed().as_secs_f64(),
