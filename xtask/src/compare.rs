@@ -4,8 +4,55 @@
 //! (sin, cos, exp, powf), so the numbers of a stable closed loop agree to round-off, not to
 //! the bit.
 
-use anyhow::{Result, bail};
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
 use serde_json::Value;
+
+/// The study's six controllers: the platform stages (Wine, qemu) run `actuator_sensor` with each.
+pub const CONTROLLERS: [&str; 6] = [
+    "proposed",
+    "proposed-nosmc",
+    "proposed-augmented",
+    "ftc1",
+    "ftc2",
+    "nominal",
+];
+
+/// The `octoftc` arguments of a platform stage's run: `actuator_sensor` with `controller`,
+/// metrics only.
+pub fn run_args(controller: &str) -> [&str; 7] {
+    [
+        "run",
+        "--scenario",
+        "actuator_sensor",
+        "--controller",
+        controller,
+        "--trace-every",
+        "0",
+    ]
+}
+
+/// The file `name` of two output directories: a `.csv` by [`csv`], anything else by [`json`]
+/// (with `locations` ignored).
+pub fn files(
+    a: &Path,
+    b: &Path,
+    name: &str,
+    tolerance: f64,
+    locations: &[&str],
+) -> Result<Agreement> {
+    let read = |dir: &Path| {
+        let p = dir.join(name);
+        std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
+    };
+    let (a, b) = (read(a)?, read(b)?);
+    if name.ends_with(".csv") {
+        csv(&a, &b, tolerance)
+    } else {
+        json(&a, &b, tolerance, locations)
+    }
+}
 
 /// Numbers below this magnitude are round-off themselves (the RMS error of a zero fault's
 /// estimate, ~1e-9): their relative difference is reported apart, and two such numbers agree
@@ -189,6 +236,25 @@ pub fn csv(a: &str, b: &str, tolerance: f64) -> Result<Agreement> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn files_are_compared_by_their_kind_and_a_missing_one_is_named() {
+        let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+        for dir in [a.path(), b.path()] {
+            std::fs::write(dir.join("m.csv"), "x,y\n1,2\n").unwrap();
+        }
+        std::fs::write(a.path().join("m.json"), r#"{"x": 1}"#).unwrap();
+        std::fs::write(b.path().join("m.json"), r#"{"x": 2}"#).unwrap();
+        assert_eq!(
+            files(a.path(), b.path(), "m.csv", 0.0, &[])
+                .unwrap()
+                .numbers,
+            2
+        );
+        assert!(files(a.path(), b.path(), "m.json", 1e-9, &[]).is_err());
+        let missing = files(a.path(), b.path(), "none.json", 1e-9, &[]).unwrap_err();
+        assert!(format!("{missing:#}").contains("none.json"), "{missing:#}");
+    }
 
     #[test]
     fn numbers_within_the_tolerance_agree_and_report_the_largest_gap() {

@@ -54,15 +54,6 @@ pub const SYSTEM_LIBRARIES: &[&str] = &[
 /// round-off, six orders below the 3–4 significant digits any metric is reported with.
 pub const TOLERANCE: f64 = 1e-9;
 
-const CONTROLLERS: [&str; 6] = [
-    "proposed",
-    "proposed-nosmc",
-    "proposed-augmented",
-    "ftc1",
-    "ftc2",
-    "nominal",
-];
-
 /// `cargo`'s runner for the aarch64 test binaries: qemu with the aarch64 glibc as its root for
 /// the dynamic loader.
 fn runner() -> String {
@@ -278,30 +269,14 @@ fn compare_runs(
         "qemu binary octoftc: AArch64 ELF, needs {}",
         needed.join(", ")
     );
-    let read = |p: PathBuf| {
-        std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
-    };
     let mut overall = Agreement::new();
-    for controller in CONTROLLERS {
-        let args = [
-            "run",
-            "--scenario",
-            "actuator_sensor",
-            "--controller",
-            controller,
-            "--trace-every",
-            "0",
-        ];
+    for controller in compare::CONTROLLERS {
+        let args = compare::run_args(controller);
         let (x86_64, aarch64) = runners.both(&args, fmi3_fmus, scratch, controller)?;
-        let agreement = compare::json(
-            &read(x86_64.join("metrics.json"))?,
-            &read(aarch64.join("metrics.json"))?,
-            TOLERANCE,
-            &[],
-        )
-        .with_context(|| {
-            format!("metrics.json of actuator_sensor / {controller}: aarch64 against x86_64")
-        })?;
+        let agreement = compare::files(&x86_64, &aarch64, "metrics.json", TOLERANCE, &[])
+            .with_context(|| {
+                format!("metrics.json of actuator_sensor / {controller}: aarch64 against x86_64")
+            })?;
         println!(
             "qemu run actuator_sensor/{controller}: {} metrics, {}",
             agreement.numbers,
@@ -312,13 +287,8 @@ fn compare_runs(
     let paper_started = Instant::now();
     let (x86_64, aarch64) = runners.both(&["paper"], fmi3_fmus, scratch, "paper")?;
     for file in ["metrics.csv", "claims.json"] {
-        let (a, b) = (read(x86_64.join(file))?, read(aarch64.join(file))?);
-        let agreement = if file.ends_with(".csv") {
-            compare::csv(&a, &b, TOLERANCE)
-        } else {
-            compare::json(&a, &b, TOLERANCE, &[])
-        }
-        .with_context(|| format!("paper {file}: aarch64 against x86_64"))?;
+        let agreement = compare::files(&x86_64, &aarch64, file, TOLERANCE, &[])
+            .with_context(|| format!("paper {file}: aarch64 against x86_64"))?;
         println!(
             "qemu paper {file}: {} numbers, {} ({:.0} s for both paper runs)",
             agreement.numbers,

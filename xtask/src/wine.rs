@@ -67,15 +67,6 @@ const FUZZ_SEED: &str = "20261218";
 const FUZZ_PROGRAMS: &str = "10000";
 const FUZZ_CAP_SECONDS: &str = "120";
 
-const CONTROLLERS: [&str; 6] = [
-    "proposed",
-    "proposed-nosmc",
-    "proposed-augmented",
-    "ftc1",
-    "ftc2",
-    "nominal",
-];
-
 /// `Z:\…`: how a Windows program under Wine sees an absolute Linux path.
 pub fn windows_path(path: &Path) -> String {
     let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
@@ -312,39 +303,20 @@ pub fn run(root: &Path) -> Result<()> {
         wine.run(&octoftc_exe, &windows_args, &[("OCTOFTC_FONT", font)])?;
         Ok((linux_out, windows_out))
     };
-    let read = |p: PathBuf| {
-        std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))
-    };
-
     let mut overall = Agreement::new();
     // Every controller through the FMI 2.0 pair, then through the FMI 3.0 pair (the runner
     // reads the standard from each archive).
     for (standard, pair) in [("FMI 2.0", &fmus), ("FMI 3.0", &fmi3_fmus)] {
-        for controller in CONTROLLERS {
-            let args: Vec<String> = [
-                "run",
-                "--scenario",
-                "actuator_sensor",
-                "--controller",
-                controller,
-                "--trace-every",
-                "0",
-            ]
-            .map(String::from)
-            .to_vec();
+        for controller in compare::CONTROLLERS {
+            let args = compare::run_args(controller).map(String::from).to_vec();
             let out = format!("{controller}-{}", standard.replace([' ', '.'], ""));
             let (l, w) = both(&args, pair, &out)?;
-            let agreement = compare::json(
-                &read(l.join("metrics.json"))?,
-                &read(w.join("metrics.json"))?,
-                TOLERANCE,
-                &FILE_LOCATIONS,
-            )
-            .with_context(|| {
-                format!(
-                    "metrics.json of actuator_sensor / {controller} ({standard}): Windows against Linux"
-                )
-            })?;
+            let agreement = compare::files(&l, &w, "metrics.json", TOLERANCE, &FILE_LOCATIONS)
+                .with_context(|| {
+                    format!(
+                        "metrics.json of actuator_sensor / {controller} ({standard}): Windows against Linux"
+                    )
+                })?;
             println!(
                 "wine run actuator_sensor/{controller} ({standard}): {} metrics, {}",
                 agreement.numbers,
@@ -356,13 +328,8 @@ pub fn run(root: &Path) -> Result<()> {
     let paper_started = Instant::now();
     let (l, w) = both(&["paper".into()], &fmus, "paper")?;
     for file in ["metrics.csv", "claims.json"] {
-        let (a, b) = (read(l.join(file))?, read(w.join(file))?);
-        let agreement = if file.ends_with(".csv") {
-            compare::csv(&a, &b, TOLERANCE)
-        } else {
-            compare::json(&a, &b, TOLERANCE, &FILE_LOCATIONS)
-        }
-        .with_context(|| format!("paper {file}: Windows against Linux"))?;
+        let agreement = compare::files(&l, &w, file, TOLERANCE, &FILE_LOCATIONS)
+            .with_context(|| format!("paper {file}: Windows against Linux"))?;
         println!(
             "wine paper {file}: {} numbers, {}",
             agreement.numbers,
