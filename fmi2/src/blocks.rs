@@ -190,9 +190,29 @@ pub fn read_blocks<'a>(
     true
 }
 
+/// The fast path of [`crate::CoSimModel::get_real_run`] for the tables [`read_blocks`] serves:
+/// the run from `first_vr` copied from its group's block in one go; `false` when the run is not
+/// inside one block.
+#[inline]
+pub fn read_run<'a>(
+    first_vr: u32,
+    out: &mut [f64],
+    group_size: u32,
+    block: impl Fn(u32) -> Option<&'a [f64]>,
+) -> bool {
+    let offset = (first_vr % group_size) as usize;
+    match block(first_vr - first_vr % group_size).and_then(|b| b.get(offset..offset + out.len())) {
+        Some(values) => {
+            out.copy_from_slice(values);
+            true
+        }
+        None => false,
+    }
+}
+
 #[cfg(test)]
 mod read_blocks_tests {
-    use super::read_blocks;
+    use super::{read_blocks, read_run};
 
     const A: [f64; 3] = [1.0, 2.0, 3.0];
     const B: [f64; 1] = [9.0];
@@ -225,5 +245,20 @@ mod read_blocks_tests {
         assert!(!read_blocks(&[100, 300], &mut out, 100, block));
         assert!(!read_blocks(&[201], &mut out, 100, block));
         assert!(read_blocks(&[], &mut out, 100, block));
+    }
+
+    #[test]
+    fn a_run_is_read_whole_from_one_block_or_not_at_all() {
+        let mut out = [0.0; 2];
+        assert!(read_run(101, &mut out, 100, block));
+        assert_eq!(out, [2.0, 3.0]);
+        let mut one = [0.0; 1];
+        assert!(read_run(200, &mut one, 100, block));
+        assert_eq!(one, [9.0]);
+        // Past the block's end, and a group with no block: nothing written.
+        let mut out = [-1.0; 2];
+        assert!(!read_run(102, &mut out, 100, block));
+        assert!(!read_run(300, &mut out, 100, block));
+        assert_eq!(out, [-1.0; 2]);
     }
 }

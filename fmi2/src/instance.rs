@@ -275,61 +275,72 @@ pub fn settable(v: &Variable, st: MachineState) -> Result<(), String> {
 /// FMI 3.0 for a Co-Simulation FMU without structural parameters (§2.3.3 / the Co-Simulation
 /// state table): before initialization variables with initial exact/approx and inputs; in
 /// Initialization Mode initial exact and inputs; in Step Mode inputs and tunable parameters.
+#[inline]
 pub fn settable_in(v: &Variable, st: MachineState, version: Version) -> Result<(), String> {
-    let why = |s: &str| {
-        Err(format!(
-            "\"{}\" (causality={}, variability={}) cannot be set in state {}: {s}",
-            v.name,
-            v.causality.xml_name(),
-            v.variability.xml_name(),
-            st.name_in(version)
-        ))
-    };
-    if v.variability == Variability::Constant {
-        return why("constants are never set");
+    if settable_states(v) & st.bit() != 0 {
+        Ok(())
+    } else {
+        Err(not_settable(v, st, version))
     }
-    if v.causality == Causality::Independent {
-        return why("the independent variable is set by the FMU");
-    }
-    let input = v.causality == Causality::Input;
-    // An input in a state that accepts inputs: the per-step case, answered first.
-    if input
-        && matches!(
-            st,
-            MachineState::Instantiated
-                | MachineState::InitializationMode
-                | MachineState::StepComplete
-        )
+}
+
+/// The states in which `v` may be set, as a mask of [`MachineState::bit`]s: the rules of
+/// [`settable_in`] as a few comparisons, so that a setter checks a value with one bit test
+/// (the per-value path of every step's inputs).
+#[inline]
+pub const fn settable_states(v: &Variable) -> u16 {
+    if matches!(v.variability, Variability::Constant)
+        || matches!(v.causality, Causality::Independent)
     {
-        return Ok(());
+        return 0;
     }
+    if matches!(v.causality, Causality::Input) {
+        return mask::SET;
+    }
+    let mut states = 0;
     let init = v.effective_initial();
-    match st {
-        MachineState::Instantiated => {
-            if input || matches!(init, Some(Initial::Exact | Initial::Approx)) {
-                Ok(())
-            } else {
-                why("before initialization only inputs and variables with initial exact/approx")
-            }
-        }
-        MachineState::InitializationMode => {
-            if input || init == Some(Initial::Exact) {
-                Ok(())
-            } else {
-                why("in initialization mode only inputs and variables with initial exact")
-            }
-        }
-        MachineState::StepComplete => {
-            if input
-                || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
-            {
-                Ok(())
-            } else {
-                why("at communication points only inputs and tunable parameters")
-            }
-        }
-        _ => why("no variable can be set in this state"),
+    if matches!(init, Some(Initial::Exact | Initial::Approx)) {
+        states |= mask::INSTANTIATED;
     }
+    if matches!(init, Some(Initial::Exact)) {
+        states |= mask::INIT;
+    }
+    if matches!(v.causality, Causality::Parameter) && matches!(v.variability, Variability::Tunable)
+    {
+        states |= mask::STEP_COMPLETE;
+    }
+    states
+}
+
+/// Why `v` cannot be set in `st` (the failure of [`settable_in`]).
+#[cold]
+#[inline(never)]
+fn not_settable(v: &Variable, st: MachineState, version: Version) -> String {
+    let why = if v.variability == Variability::Constant {
+        "constants are never set"
+    } else if v.causality == Causality::Independent {
+        "the independent variable is set by the FMU"
+    } else {
+        match st {
+            MachineState::Instantiated => {
+                "before initialization only inputs and variables with initial exact/approx"
+            }
+            MachineState::InitializationMode => {
+                "in initialization mode only inputs and variables with initial exact"
+            }
+            MachineState::StepComplete => {
+                "at communication points only inputs and tunable parameters"
+            }
+            _ => "no variable can be set in this state",
+        }
+    };
+    format!(
+        "\"{}\" (causality={}, variability={}) cannot be set in state {}: {why}",
+        v.name,
+        v.causality.xml_name(),
+        v.variability.xml_name(),
+        st.name_in(version)
+    )
 }
 
 #[inline]
@@ -349,6 +360,41 @@ fn out_of_bounds(v: &Variable, x: f64) -> Fail {
         v.min.map_or("-inf".into(), |m| m.to_string()),
         v.max.map_or("+inf".into(), |m| m.to_string())
     ))
+}
+
+#[cold]
+#[inline(never)]
+fn not_finite(v: &Variable, x: f64) -> Fail {
+    Fail::Arg(format!("value {x} for \"{}\" is not finite", v.name))
+}
+
+/// The value reference of element `k` of a run from `first_vr` (an error past `u32::MAX`).
+#[inline]
+fn run_vr(first_vr: u32, k: usize) -> Result<u32, Fail> {
+    u32::try_from(k)
+        .ok()
+        .and_then(|k| first_vr.checked_add(k))
+        .ok_or_else(|| {
+            Fail::Arg(format!(
+                "a run of values from value reference {first_vr} passes the largest value reference"
+            ))
+        })
+}
+
+/// The table position of `vr`, a variable of type `ty`, looked for first right after
+/// `previous` (the position of the value before it in the call, `usize::MAX` for none): the
+/// table is sorted by value reference, so the next element of a vector is there.
+#[inline(always)]
+fn next_position<M: CoSimModel>(
+    index: &table::VrIndex,
+    previous: usize,
+    vr: u32,
+    ty: VarType,
+) -> Result<usize, Fail> {
+    match M::VARIABLES.get(previous.wrapping_add(1)) {
+        Some(v) if v.vr == vr && v.ty == ty => Ok(previous.wrapping_add(1)),
+        _ => var::<M>(index, vr, ty).map(|(i, _)| i),
+    }
 }
 
 impl<M: CoSimModel> Instance<M> {
@@ -619,12 +665,40 @@ impl<M: CoSimModel> Instance<M> {
         self.check_all(vrs, VarType::Real)?;
         for (o, &vr) in out.iter_mut().zip(vrs) {
             // Every vr was just checked: a Real of this table.
-            let i = self.index.get(vr).expect("checked by check_all");
-            *o = if M::VARIABLES[i].causality == Causality::Independent {
-                self.time
-            } else {
-                self.model.get_real(vr)?
-            };
+            *o = self.real_value(vr)?;
+        }
+        Ok(fmi2Status::OK)
+    }
+
+    /// One checked Real's value: the time for the independent variable, else the model's.
+    #[inline]
+    fn real_value(&self, vr: u32) -> Result<f64, Fail> {
+        let (_, v) = var::<M>(self.index, vr, VarType::Real)?;
+        Ok(if v.causality == Causality::Independent {
+            self.time
+        } else {
+            self.model.get_real(vr)?
+        })
+    }
+
+    /// The Reals with the consecutive value references `first_vr, first_vr + 1, …` into `out`
+    /// (an FMI 3.0 array variable): the model's [`CoSimModel::get_real_run`] when it answers
+    /// the whole run, else value by value with the checks of [`Instance::get_real`].
+    #[inline]
+    pub fn get_real_run(&self, first_vr: u32, out: &mut [f64]) -> CallResult {
+        if self.model.get_real_run(first_vr, out)? {
+            return Ok(fmi2Status::OK);
+        }
+        self.get_real_run_by_value(first_vr, out)
+    }
+
+    /// [`Instance::get_real_run`] when the model does not answer the run whole (a parameter,
+    /// the time, an input): kept out of the per-step path.
+    #[cold]
+    #[inline(never)]
+    fn get_real_run_by_value(&self, first_vr: u32, out: &mut [f64]) -> CallResult {
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = self.real_value(run_vr(first_vr, k)?)?;
         }
         Ok(fmi2Status::OK)
     }
@@ -679,23 +753,100 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
+    /// `fmi2SetReal`: every value validated, then every value written. A master writes
+    /// vectors in order, so each reference is first looked for right after the previous one
+    /// in the table (one comparison), then in the index.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        let mut previous = usize::MAX;
         for (&vr, &x) in vrs.iter().zip(values) {
-            let (_, v) = var::<M>(self.index, vr, VarType::Real)?;
-            settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
-            if !x.is_finite() {
-                return Err(Fail::Arg(format!(
-                    "value {x} for \"{}\" is not finite",
-                    v.name
-                )));
-            }
-            check_bounds(v, x)?;
-            self.model.validate_real(vr, x)?;
+            let i = next_position::<M>(self.index, previous, vr, VarType::Real)?;
+            self.check_real(&M::VARIABLES[i], x)?;
+            previous = i;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
             self.model.set_real(vr, x).map_err(Self::after_validation)?;
         }
         Ok(fmi2Status::OK)
+    }
+
+    /// May the Reals with value references `first_vr, first_vr + 1, …` (an FMI 3.0 array) be
+    /// set to `values` now? The rules of [`Instance::set_real`]. The table is sorted by value
+    /// reference without repeats, so the run is the table's entries from `first_vr`'s position
+    /// when the last of them has the last reference: one lookup and one comparison for the run.
+    #[inline]
+    pub fn validate_real_run(&self, first_vr: u32, values: &[f64]) -> Result<(), Fail> {
+        let Some(last) = values.len().checked_sub(1) else {
+            return Ok(());
+        };
+        let (start, _) = var::<M>(self.index, first_vr, VarType::Real)?;
+        let run = M::VARIABLES.get(start..=start + last).filter(|run| {
+            run.last().map(|v| u64::from(v.vr)) == Some(u64::from(first_vr) + last as u64)
+        });
+        let Some(run) = run else {
+            return Err(self.missing_from_run(first_vr, values.len()));
+        };
+        for (k, (v, &x)) in run.iter().zip(values).enumerate() {
+            if v.ty != VarType::Real {
+                return Err(var_error::<M>(Some(start + k), v.vr, VarType::Real));
+            }
+            self.check_real(v, x)?;
+        }
+        Ok(())
+    }
+
+    /// The first element of a run that is not a Real of the table, as an error.
+    #[cold]
+    #[inline(never)]
+    fn missing_from_run(&self, first_vr: u32, len: usize) -> Fail {
+        for k in 0..len {
+            if let Err(e) =
+                run_vr(first_vr, k).and_then(|vr| var::<M>(self.index, vr, VarType::Real))
+            {
+                return e;
+            }
+        }
+        Fail::Arg(format!(
+            "the run of {len} values from value reference {first_vr} is not in the table"
+        ))
+    }
+
+    /// Every setter's rules for one Real: settable in this state, finite, inside
+    /// `[min, max]`, and the model's `validate_real`.
+    #[inline(always)]
+    fn check_real(&self, v: &Variable, x: f64) -> Result<(), Fail> {
+        settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
+        if !x.is_finite() {
+            return Err(not_finite(v, x));
+        }
+        check_bounds(v, x)?;
+        self.model.validate_real(v.vr, x)?;
+        Ok(())
+    }
+
+    /// Write a run that [`Instance::validate_real_run`] accepted: the model's
+    /// [`CoSimModel::set_real_run`] when it takes the whole run, else value by value.
+    #[inline]
+    pub fn write_real_run(&mut self, first_vr: u32, values: &[f64]) -> Result<(), Fail> {
+        if self
+            .model
+            .set_real_run(first_vr, values)
+            .map_err(Self::after_validation)?
+        {
+            return Ok(());
+        }
+        self.write_real_run_by_value(first_vr, values)
+    }
+
+    /// [`Instance::write_real_run`] when the model does not take the run whole.
+    #[cold]
+    #[inline(never)]
+    fn write_real_run_by_value(&mut self, first_vr: u32, values: &[f64]) -> Result<(), Fail> {
+        for (k, &x) in values.iter().enumerate() {
+            self.model
+                .set_real(first_vr + k as u32, x)
+                .map_err(Self::after_validation)?;
+        }
+        Ok(())
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
@@ -854,5 +1005,94 @@ impl<M: CoSimModel> Instance<M> {
         // SAFETY: removed from the list above, so this is the only free.
         drop(unsafe { Box::from_raw(p) });
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use MachineState as S;
+
+    const STATES: [MachineState; 7] = [
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepFailed,
+        S::Terminated,
+        S::Error,
+        S::Fatal,
+    ];
+
+    /// Each kind of variable with the states FMI 2.0 §4.2.4 (footnote 3: per-variable rules,
+    /// inputs also before initialization) lets it be set in, written out state by state.
+    #[test]
+    fn the_settable_states_are_the_standards_table() {
+        let real = |name| Variable::real(name, 1);
+        let cases: [(Variable, &[MachineState]); 9] = [
+            (
+                real("input").input(0.0),
+                &[S::Instantiated, S::InitializationMode, S::StepComplete],
+            ),
+            (
+                real("fixed parameter").parameter(1.0),
+                &[S::Instantiated, S::InitializationMode],
+            ),
+            (
+                real("tunable parameter").parameter(1.0).tunable(),
+                &[S::Instantiated, S::InitializationMode, S::StepComplete],
+            ),
+            (real("calculated parameter").calculated_parameter(), &[]),
+            (real("output").output(), &[]),
+            (
+                real("output, initial exact")
+                    .output()
+                    .initial(Initial::Exact)
+                    .start_num(0.0),
+                &[S::Instantiated, S::InitializationMode],
+            ),
+            (
+                real("local, initial approx")
+                    .causality(Causality::Local)
+                    .initial(Initial::Approx)
+                    .start_num(0.0),
+                &[S::Instantiated],
+            ),
+            (
+                real("constant output")
+                    .output()
+                    .variability(Variability::Constant)
+                    .initial(Initial::Exact)
+                    .start_num(0.0),
+                &[],
+            ),
+            (real("time").independent(), &[]),
+        ];
+        for (v, allowed) in &cases {
+            for st in STATES {
+                let got = settable_in(v, st, Version::Fmi2);
+                assert_eq!(
+                    got.is_ok(),
+                    allowed.contains(&st),
+                    "\"{}\" in {}: {got:?}",
+                    v.name,
+                    st.name()
+                );
+                if let Err(why) = got {
+                    assert!(
+                        why.contains(&format!("\"{}\"", v.name)) && why.contains(st.name()),
+                        "{why}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_refusal_names_the_state_of_its_standard_and_a_run_stops_at_the_last_reference() {
+        let v = Variable::real("k", 3).parameter(1.0);
+        let e = settable_in(&v, S::StepComplete, Version::Fmi3).unwrap_err();
+        assert!(e.contains("in state Step Mode"), "{e}");
+        assert_eq!(run_vr(u32::MAX, 0).ok(), Some(u32::MAX));
+        assert!(run_vr(u32::MAX, 1).is_err());
     }
 }

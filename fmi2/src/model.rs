@@ -211,6 +211,20 @@ pub trait CoSimModel: Sized + Send + 'static {
     fn get_reals(&self, _vrs: &[u32], _out: &mut [f64]) -> Result<bool, ModelError> {
         Ok(false)
     }
+    /// The Reals with the consecutive value references `first_vr, first_vr + 1, …`, all at
+    /// once (an FMI 3.0 array variable, read whole by a master every step). The same contract
+    /// as [`get_reals`](Self::get_reals): `Ok(true)` only when the model answers the whole
+    /// run itself; `Ok(false)` (the default) to have the layer check and read each value.
+    fn get_real_run(&self, _first_vr: u32, _out: &mut [f64]) -> Result<bool, ModelError> {
+        Ok(false)
+    }
+    /// Write the Reals with the consecutive value references `first_vr, first_vr + 1, …` at
+    /// once. The layer calls it only after validating every value of the call, as for
+    /// [`set_real`](Self::set_real). `Ok(false)` (the default) when the model does not take the
+    /// run whole — it must then have written nothing — and the layer calls `set_real` for each.
+    fn set_real_run(&mut self, _first_vr: u32, _values: &[f64]) -> Result<bool, ModelError> {
+        Ok(false)
+    }
     /// Check a value before any variable of an `fmi2SetReal` call is written (the layer calls
     /// this for every element first, so a rejected array leaves the model untouched).
     fn validate_real(&self, _vr: u32, _value: f64) -> Result<(), ModelError> {

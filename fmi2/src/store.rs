@@ -73,6 +73,24 @@ impl<const N: usize> Store<N> {
             .map(|i| self.reals[i] = x)
             .is_some()
     }
+    /// Write the stored Reals with value references `first_vr, first_vr + 1, …` (a vector
+    /// input set in one call). `false`, and nothing written, unless every one is a stored Real.
+    #[inline]
+    pub fn set_real_run(&mut self, first_vr: u32, values: &[f64]) -> bool {
+        if values.is_empty() {
+            return true;
+        }
+        let Some(start) = self.slot(first_vr, VarType::Real) else {
+            return false;
+        };
+        let stored = self
+            .stored_real_run(start, first_vr, values.len())
+            .is_some();
+        if stored {
+            self.reals[start..start + values.len()].copy_from_slice(values);
+        }
+        stored
+    }
     pub fn integer(&self, vr: u32) -> Option<i32> {
         self.slot(vr, VarType::Integer).map(|i| self.integers[i])
     }
@@ -99,16 +117,23 @@ impl<const N: usize> Store<N> {
             .slot(first_vr, VarType::Real)
             .unwrap_or_else(|| panic!("vr {first_vr} is not a stored Real"));
         let mut out = [0.0; K];
-        for (k, o) in out.iter_mut().enumerate() {
-            let i = start + k;
-            assert!(
-                i < N && self.vars[i].vr == first_vr + k as u32 && is_stored(&self.vars[i]),
-                "vr {} is not element {k} (from 0) of a stored Real block at vr {first_vr}",
-                first_vr + k as u32
-            );
-            *o = self.reals[i];
+        match self.stored_real_run(start, first_vr, K) {
+            Some(values) => out.copy_from_slice(values),
+            None => panic!("vr {first_vr} does not start {K} consecutive stored Reals"),
         }
         out
+    }
+
+    /// The stored values of the `len` table entries from position `start`, if they are stored
+    /// Reals with the references `first_vr, first_vr + 1, …` (sorted references without
+    /// repeats: then the last one has the last reference).
+    #[inline]
+    fn stored_real_run(&self, start: usize, first_vr: u32, len: usize) -> Option<&[f64]> {
+        let run = self.vars.get(start..start + len)?;
+        let last_vr = u64::from(first_vr) + len as u64 - 1;
+        let fits = run.last().is_none_or(|v| u64::from(v.vr) == last_vr)
+            && run.iter().all(|v| v.ty == VarType::Real && is_stored(v));
+        fits.then(|| &self.reals[start..start + len])
     }
 
     /// Append every stored value (little-endian; see [`crate::state`]).
@@ -220,8 +245,41 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "vr 3 is not element 2 (from 0)")]
+    #[should_panic(expected = "vr 1 does not start 3 consecutive stored Reals")]
     fn a_block_read_past_its_end_is_a_programming_error() {
         Store::<6>::new(&VARS).reals::<3>(1);
+    }
+
+    #[test]
+    fn a_run_is_written_whole_or_not_at_all() {
+        let mut s = Store::<6>::new(&VARS);
+        assert!(s.set_real_run(1, &[3.0, 4.0]));
+        assert_eq!(s.reals::<2>(1), [3.0, 4.0]);
+        assert!(s.set_real_run(2, &[5.0]));
+        assert!(
+            s.set_real_run(7, &[]),
+            "an empty run writes nothing and succeeds"
+        );
+        // Into an output, past the table's end, from an output, from an unknown reference,
+        // from a stored Real of the wrong type: refused, nothing written.
+        assert!(!s.set_real_run(1, &[6.0, 7.0, 8.0]));
+        assert!(!s.set_real_run(2, &[6.0, 7.0, 8.0, 9.0, 10.0]));
+        assert!(!s.set_real_run(3, &[6.0]));
+        assert!(!s.set_real_run(9, &[6.0]));
+        assert!(!s.set_real_run(4, &[6.0]));
+        assert_eq!(s.reals::<2>(1), [3.0, 5.0]);
+    }
+
+    #[test]
+    fn a_run_over_a_gap_in_the_references_is_refused() {
+        const GAP: [Variable; 3] = [
+            Variable::real("time", 0).independent(),
+            Variable::real("a", 1).input(0.0),
+            Variable::real("b", 3).input(0.0),
+        ];
+        let mut s = Store::<3>::new(&GAP);
+        // Entries 1 and 2 are stored Reals, but their references are 1 and 3, not 1 and 2.
+        assert!(!s.set_real_run(1, &[1.0, 2.0]));
+        assert_eq!((s.real(1), s.real(3)), (Some(0.0), Some(0.0)));
     }
 }

@@ -4,10 +4,13 @@
 //! Every body runs in the shared core's frame (`fmi2::ffi::call_in` with
 //! [`Version::Fmi3`]): the same panic boundary, instance header check, state machine, call
 //! trace and error report as the FMI 2.0 functions, on the same `Instance<M>`. What is FMI 3.0
-//! here: the argument lists, arrays (a reference is expanded to its elements' table
-//! references by [`crate::layout::Layout::expand`], which also checks `nValues`), `bool`
-//! Booleans, the native `resourcePath`, the non-variadic `logMessage`, and the functions a
-//! Co-Simulation FMU without events does not support (each a logged `fmi3Error`).
+//! here: the argument lists, arrays (the Float64 functions, which a master calls every step,
+//! pass each array whole to the core's run methods through
+//! [`crate::layout::Layout::for_each_array`]; the other types expand a reference into its
+//! elements' table references with [`crate::layout::Layout::expand`]; both check `nValues`
+//! before anything is read or written), `bool` Booleans, the native `resourcePath`, the
+//! non-variadic `logMessage`, and the functions a Co-Simulation FMU without events does not
+//! support (each a logged `fmi3Error`).
 
 use crate::layout::{Layout, type_name};
 use crate::types::*;
@@ -235,55 +238,56 @@ fn with_expanded<M: CoSimModel>(
     r
 }
 
-/// The frame of every getter: pointers, then the expansion, then `read`.
+/// The frame of every getter: the pointers as slices (`values` holding `nValues`), then `read`.
 #[allow(clippy::too_many_arguments)]
-unsafe fn get<M: CoSimModel, T>(
+unsafe fn get_frame<M: CoSimModel, T>(
     c: fmi3Instance,
     l: LayoutRef,
     fname: &'static str,
-    ty: VarType,
     vr: *const fmi3ValueReference,
     nvr: usize,
     values: *mut T,
     n_values: usize,
-    read: impl FnOnce(&mut Instance<M>, &[u32], &mut [T]) -> CallResult,
+    read: impl FnOnce(&mut Instance<M>, &'static Layout, &[u32], &mut [T]) -> CallResult,
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, fname, mask::GET, |i| {
             let l = layout(l)?;
             let vrs = slice(vr, nvr, "valueReferences")?;
             let out = slice_mut(values, n_values, "values")?;
-            with_expanded(i, l, vrs, ty, n_values, |i, ev| read(i, ev, out))
+            read(i, l, vrs, out)
         })
     }
 }
 
 /// The frame of every setter.
 #[allow(clippy::too_many_arguments)]
-unsafe fn set<M: CoSimModel, T>(
+unsafe fn set_frame<M: CoSimModel, T>(
     c: fmi3Instance,
     l: LayoutRef,
     fname: &'static str,
-    ty: VarType,
     vr: *const fmi3ValueReference,
     nvr: usize,
     values: *const T,
     n_values: usize,
-    write: impl FnOnce(&mut Instance<M>, &[u32], &[T]) -> CallResult,
+    write: impl FnOnce(&mut Instance<M>, &'static Layout, &[u32], &[T]) -> CallResult,
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, fname, mask::SET, |i| {
             let l = layout(l)?;
             let vrs = slice(vr, nvr, "valueReferences")?;
             let vals = slice(values, n_values, "values")?;
-            with_expanded(i, l, vrs, ty, n_values, |i, ev| write(i, ev, vals))
+            write(i, l, vrs, vals)
         })
     }
 }
 
-/// The getters and setters whose values the shared core takes as they are.
-macro_rules! direct {
-    ($name:ident, $frame:ident, $fname:literal, $ty:ident, $ptr:ty, $method:ident) => {
+/// One typed getter or setter: its C signature, the frame (`get_frame` or `set_frame`), and
+/// the body that gets the instance, the layout, the references and the values.
+macro_rules! accessor {
+    ($(#[$doc:meta])* $name:ident, $frame:ident, $fname:literal, $ptr:ty, $body:expr) => {
+        $(#[$doc])*
+        ///
         /// # Safety
         /// FMI 3.0 pointer contract.
         pub unsafe fn $name<M: CoSimModel>(
@@ -294,156 +298,131 @@ macro_rules! direct {
             values: $ptr,
             n_values: usize,
         ) -> fmi3Status {
-            unsafe {
-                $frame::<M, _>(
-                    c,
-                    l,
-                    $fname,
-                    VarType::$ty,
-                    vr,
-                    nvr,
-                    values,
-                    n_values,
-                    |i, ev, v| i.$method(ev, v),
-                )
-            }
+            unsafe { $frame::<M, _>(c, l, $fname, vr, nvr, values, n_values, $body) }
         }
     };
 }
 
-direct!(
+/// A getter or setter on the core's scalar functions, each array expanded to its elements.
+macro_rules! expanded {
+    ($name:ident, $frame:ident, $fname:literal, $ty:ident, $ptr:ty, $method:ident) => {
+        accessor!(
+            /// Through the expanded table references.
+            $name,
+            $frame,
+            $fname,
+            $ptr,
+            |i, l, vrs, v| with_expanded(i, l, vrs, VarType::$ty, v.len(), |i, ev| i.$method(ev, v))
+        );
+    };
+}
+
+accessor!(
+    /// `fmi3GetFloat64`: each array read whole (the model's `get_real_run`), not expanded
+    /// into its elements (that cost 2 k instructions a closed-loop step: docs/performance.md).
     get_float64,
-    get,
+    get_frame,
     "fmi3GetFloat64",
-    Real,
     *mut fmi3Float64,
-    get_real
+    |i, l, vrs, out| {
+        l.for_each_array(vrs, VarType::Real, out.len(), |vr, r| {
+            i.get_real_run(vr, &mut out[r]).map(drop)
+        })?;
+        Ok(fmi2Status::OK)
+    }
 );
-direct!(
+
+accessor!(
+    /// `fmi3SetFloat64`: every array validated whole, then every array written whole.
     set_float64,
-    set,
+    set_frame,
     "fmi3SetFloat64",
-    Real,
     *const fmi3Float64,
-    set_real
+    |i, l, vrs, vals| {
+        l.for_each_array(vrs, VarType::Real, vals.len(), |vr, r| {
+            i.validate_real_run(vr, &vals[r])
+        })?;
+        l.for_each_array(vrs, VarType::Real, vals.len(), |vr, r| {
+            i.write_real_run(vr, &vals[r])
+        })?;
+        Ok(fmi2Status::OK)
+    }
 );
-direct!(
+
+expanded!(
     get_int32,
-    get,
+    get_frame,
     "fmi3GetInt32",
     Integer,
     *mut fmi3Int32,
     get_integer
 );
-direct!(
+expanded!(
     set_int32,
-    set,
+    set_frame,
     "fmi3SetInt32",
     Integer,
     *const fmi3Int32,
     set_integer
 );
-direct!(
+expanded!(
     get_string,
-    get,
+    get_frame,
     "fmi3GetString",
     String,
     *mut fmi3String,
     get_string
 );
 
-/// # Safety
-/// FMI 3.0 pointer contract.
-pub unsafe fn get_boolean<M: CoSimModel>(
-    c: fmi3Instance,
-    l: LayoutRef,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            l,
-            "fmi3GetBoolean",
-            VarType::Boolean,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, ev, out| {
-                let mut ints = vec![0i32; ev.len()];
-                let r = i.get_boolean(ev, &mut ints)?;
-                for (o, x) in out.iter_mut().zip(ints) {
-                    *o = x != 0;
-                }
-                Ok(r)
-            },
-        )
+accessor!(
+    /// `fmi3GetBoolean`: the core's Booleans as C `bool`s.
+    get_boolean,
+    get_frame,
+    "fmi3GetBoolean",
+    *mut fmi3Boolean,
+    |i, l, vrs, out| {
+        with_expanded(i, l, vrs, VarType::Boolean, out.len(), |i, ev| {
+            let mut ints = vec![0i32; ev.len()];
+            let r = i.get_boolean(ev, &mut ints)?;
+            for (o, x) in out.iter_mut().zip(ints) {
+                *o = x != 0;
+            }
+            Ok(r)
+        })
     }
-}
+);
 
-/// Booleans are read as bytes (any value; 0 and 1 are accepted, others refused by the core).
-///
-/// # Safety
-/// FMI 3.0 pointer contract.
-pub unsafe fn set_boolean<M: CoSimModel>(
-    c: fmi3Instance,
-    l: LayoutRef,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3BooleanIn,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            l,
-            "fmi3SetBoolean",
-            VarType::Boolean,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, ev, v| {
-                let ints: Vec<i32> = v.iter().map(|&b| i32::from(b)).collect();
-                i.set_boolean(ev, &ints)
-            },
-        )
+accessor!(
+    /// `fmi3SetBoolean`: Booleans are read as bytes (any value; 0 and 1 are accepted, others
+    /// refused by the core).
+    set_boolean,
+    set_frame,
+    "fmi3SetBoolean",
+    *const fmi3BooleanIn,
+    |i, l, vrs, v| {
+        with_expanded(i, l, vrs, VarType::Boolean, v.len(), |i, ev| {
+            let ints: Vec<i32> = v.iter().map(|&b| i32::from(b)).collect();
+            i.set_boolean(ev, &ints)
+        })
     }
-}
+);
 
-/// # Safety
-/// FMI 3.0 pointer contract.
-pub unsafe fn set_string<M: CoSimModel>(
-    c: fmi3Instance,
-    l: LayoutRef,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3String,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            l,
-            "fmi3SetString",
-            VarType::String,
-            vr,
-            nvr,
-            values,
-            n_values,
-            |i, ev, v| {
-                let mut strs = Vec::with_capacity(v.len());
-                for (k, &p) in v.iter().enumerate() {
-                    strs.push(c_str(p, &format!("values[{k}]")).map_err(Fail::Arg)?);
-                }
-                i.set_string(ev, &strs)
-            },
-        )
+accessor!(
+    /// `fmi3SetString`: every value a C string, then the core's setter.
+    set_string,
+    set_frame,
+    "fmi3SetString",
+    *const fmi3String,
+    |i, l, vrs, v| {
+        with_expanded(i, l, vrs, VarType::String, v.len(), |i, ev| {
+            let mut strs = Vec::with_capacity(v.len());
+            for (k, &p) in v.iter().enumerate() {
+                strs.push(c_str(p, &format!("values[{k}]")).map_err(Fail::Arg)?);
+            }
+            i.set_string(ev, &strs)
+        })
     }
-}
+);
 
 /// A getter or setter of a type this FMU has no variables of (Float32, Int8, …, Binary,
 /// Clock): every reference is an error naming the variable it is, or unknown; an empty call

@@ -7,6 +7,7 @@
 //! reference and the shared core's index finds it in O(1); the other elements' references are
 //! not FMI 3.0 references (refused by name).
 
+use fmi2::instance::Fail;
 use fmi2::table::{self, TableError, VarType, Variable};
 
 /// One FMI 3.0 variable: `len` consecutive table entries from `first`.
@@ -30,6 +31,10 @@ pub struct Layout {
     /// `owner[i]` = the FMI 3.0 variable that table entry `i` belongs to.
     owner: Vec<u32>,
     index: &'static table::VrIndex,
+    /// `by_vr[vr]` = 1 + the position in `vars` of the FMI 3.0 variable whose reference is
+    /// `vr` (0: none), when the references are dense enough for an array (as the core's
+    /// index): every getter and setter call starts with this lookup.
+    by_vr: Option<Box<[u16]>>,
 }
 
 /// The FMI 3.0 type name of a table type.
@@ -129,11 +134,13 @@ impl Layout {
         if !problems.is_empty() {
             return Err(TableError { problems });
         }
+        let by_vr = dense_positions(&out);
         Ok(Layout {
             table: vars,
             vars: out,
             owner,
             index: table::index_of(vars),
+            by_vr,
         })
     }
 
@@ -143,7 +150,19 @@ impl Layout {
     }
 
     /// The FMI 3.0 variable with value reference `vr`, or why there is none.
+    #[inline]
     pub fn get(&self, vr: u32) -> Result<&Var3, String> {
+        if let Some(&k) = self.by_vr.as_ref().and_then(|d| d.get(vr as usize))
+            && k > 0
+        {
+            return Ok(&self.vars[usize::from(k) - 1]);
+        }
+        self.get_by_index(vr)
+    }
+
+    /// [`Layout::get`] through the core's index: a sparse table, and every error.
+    #[cold]
+    fn get_by_index(&self, vr: u32) -> Result<&Var3, String> {
         match self.index.get(vr) {
             Some(i) => {
                 let v = &self.vars[self.owner[i] as usize];
@@ -173,11 +192,7 @@ impl Layout {
         out: &mut Vec<u32>,
     ) -> Result<(), String> {
         for &vr in vrs {
-            let v = self.get(vr)?;
-            let first = &self.table[v.first];
-            if first.ty != ty {
-                return Err(mistyped(v, first.ty, ty));
-            }
+            let v = self.get_typed(vr, ty)?;
             out.extend((0..v.len as u32).map(|k| v.vr + k));
         }
         if out.len() != n_values {
@@ -185,6 +200,70 @@ impl Layout {
         }
         Ok(())
     }
+
+    /// The FMI 3.0 variable with value reference `vr`, if it is one of type `ty`.
+    #[inline]
+    pub fn get_typed(&self, vr: u32, ty: VarType) -> Result<&Var3, String> {
+        let v = self.get(vr)?;
+        let is = self.table[v.first].ty;
+        if is != ty {
+            return Err(mistyped(v, is, ty));
+        }
+        Ok(v)
+    }
+
+    /// Visit the FMI 3.0 variables of `vrs`, each of type `ty`, with the range of the call's
+    /// `values` it owns (arrays back to back, in the order of `vrs`): the whole-array path of
+    /// the Float64 functions, which reach the model a variable at a time instead of an
+    /// element at a time. Every reference is checked, and the sizes must add up to
+    /// `n_values`, before the first visit: a refused call reads and writes nothing.
+    pub fn for_each_array(
+        &self,
+        vrs: &[u32],
+        ty: VarType,
+        n_values: usize,
+        mut visit: impl FnMut(u32, core::ops::Range<usize>) -> Result<(), Fail>,
+    ) -> Result<(), Fail> {
+        // The sizes of the first references, kept from the check for the visits (a master
+        // passes a handful; past them the visits look the reference up again).
+        const KEPT: usize = 16;
+        let mut sizes = [0usize; KEPT];
+        let mut total = 0usize;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let len = self.get_typed(vr, ty).map_err(Fail::Arg)?.len;
+            if let Some(size) = sizes.get_mut(k) {
+                *size = len;
+            }
+            total = total.saturating_add(len);
+        }
+        if total != n_values {
+            return Err(Fail::Arg(count_mismatch(vrs.len(), total, n_values)));
+        }
+        let mut at = 0;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let len = match sizes.get(k) {
+                Some(&len) => len,
+                None => self.get_typed(vr, ty).map_err(Fail::Arg)?.len,
+            };
+            visit(vr, at..at + len)?;
+            at += len;
+        }
+        Ok(())
+    }
+}
+
+/// The `by_vr` array of [`Layout`], if the references allow one (below 2^16, as many
+/// variables as a `u16` counts).
+fn dense_positions(vars: &[Var3]) -> Option<Box<[u16]>> {
+    let max = vars.iter().map(|v| v.vr).max()?;
+    if max >= 1 << 16 || vars.len() >= usize::from(u16::MAX) {
+        return None;
+    }
+    let mut by_vr = vec![0u16; max as usize + 1].into_boxed_slice();
+    for (k, v) in vars.iter().enumerate() {
+        by_vr[v.vr as usize] = k as u16 + 1;
+    }
+    Some(by_vr)
 }
 
 #[cold]

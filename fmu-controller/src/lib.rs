@@ -281,12 +281,26 @@ impl CoSimModel for ControllerFmu {
         }))
     }
 
+    fn get_real_run(&self, first_vr: u32, out: &mut [f64]) -> Result<bool, ModelError> {
+        let Some(c) = &self.controller else {
+            return Ok(false);
+        };
+        let outputs = c.outputs();
+        Ok(fmi2::blocks::read_run(first_vr, out, 100, |group| {
+            output_block(outputs, group)
+        }))
+    }
+
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
         if self.store.set_real(vr, value) {
             Ok(())
         } else {
             Err(ModelError::unknown_vr(vr))
         }
+    }
+
+    fn set_real_run(&mut self, first_vr: u32, values: &[f64]) -> Result<bool, ModelError> {
+        Ok(self.store.set_real_run(first_vr, values))
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
