@@ -66,6 +66,7 @@
 //! build than the binary. In unit tests, call [`model_description::<M>()`] directly.
 
 pub mod blocks;
+pub mod conformance;
 pub mod export;
 pub mod ffi;
 pub mod guid;

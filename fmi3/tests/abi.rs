@@ -353,3 +353,43 @@ fn fmu_state_round_trips_through_serialization() {
         f::free_instance::<Decay>(c);
     }
 }
+
+#[test]
+fn one_refused_element_refuses_the_whole_call_and_is_named() {
+    let c = instantiate(12, &token(), true);
+    unsafe {
+        assert_eq!(
+            f::enter_initialization_mode::<Decay>(c, 0, 0.0, 0.0, 0, 0.0),
+            fmi3Status::OK
+        );
+    }
+    let set = |vrs: &[u32], v: &[f64]| unsafe {
+        f::set_float64::<Decay>(c, layout(), vrs.as_ptr(), vrs.len(), v.as_ptr(), v.len())
+    };
+    // The last element below its minimum, or not finite; an output array after a valid one.
+    for (vrs, v, why) in [
+        (
+            &[100u32][..],
+            &[0.5, 0.5, -1.0][..],
+            "value -1 for \"k[3]\" is outside [0, +inf]",
+        ),
+        (
+            &[100],
+            &[0.5, f64::NAN, 0.5],
+            "value NaN for \"k[2]\" is not finite",
+        ),
+        (
+            &[100, 200],
+            &[0.5; 6],
+            "\"x[1]\" (causality=output, variability=continuous) cannot be set",
+        ),
+    ] {
+        assert_eq!(set(vrs, v), fmi3Status::Error, "{why}");
+        let log = take_log(12);
+        assert!(log.contains(why), "{log}");
+        assert_eq!(get(c, &[100], 3).1[..3], [1.0; 3], "nothing written: {why}");
+    }
+    assert_eq!(set(&[100], &[0.5, 0.25, 0.0]), fmi3Status::OK);
+    assert_eq!(get(c, &[100], 3).1[..3], [0.5, 0.25, 0.0]);
+    unsafe { f::free_instance::<Decay>(c) };
+}

@@ -466,3 +466,15 @@ fn the_bulk_read_gives_what_reading_each_value_gives() {
     assert!(!fmu.get_reals(&mixed, &mut [0.0; 2]).unwrap());
     assert!(!fresh().get_reals(&outputs, &mut bulk).unwrap());
 }
+
+#[test]
+fn whole_arrays_read_and_write_what_each_value_gives() {
+    let mut fmu = initialised(ControllerKind::Proposed);
+    fmu.do_step(0.0, 1e-3, &mut Log::silent()).unwrap();
+    let runs = fmi2::conformance::check_real_runs(&mut fmu).unwrap();
+    // Omega_cmd, u, fa_hat, fs_hat, x_hat, delta, att_cmd, x_ref read whole; y and ref written.
+    assert_eq!((runs.read_whole, runs.written_whole), (8, 2));
+    // Before initialization the layer reads the outputs value by value.
+    let before = fmi2::conformance::check_real_runs(&mut fresh()).unwrap();
+    assert_eq!((before.read_whole, before.written_whole), (0, 2));
+}

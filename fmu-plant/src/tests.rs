@@ -366,3 +366,16 @@ fn the_bulk_read_gives_what_reading_each_value_gives() {
             .unwrap()
     );
 }
+
+#[test]
+fn whole_arrays_read_and_write_what_each_value_gives() {
+    let mut fmu = initialised(&Scenario::ActuatorSensor.plant_parameters());
+    fmu.do_step(0.0, 1e-3, &mut Log::silent()).unwrap();
+    let runs = fmi2::conformance::check_real_runs(&mut fmu).unwrap();
+    // y, x_true, fa_true, fs_true, Omega_actual read whole; Omega and the 13 parameter arrays
+    // (x0, loe, …, gust_std) written whole.
+    assert_eq!((runs.read_whole, runs.written_whole), (5, 14));
+    // Before initialization the layer reads the outputs value by value.
+    let before = fmi2::conformance::check_real_runs(&mut PlantFmu::new(&info()).unwrap()).unwrap();
+    assert_eq!((before.read_whole, before.written_whole), (0, 14));
+}
