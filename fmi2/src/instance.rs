@@ -44,8 +44,9 @@ impl Version {
 
 impl MachineState {
     /// The state's name in the standard of `v` (FMI 3.0 calls stepComplete *Step Mode*;
-    /// stepFailed is Step Mode after an fmi3Discard, from which only a restore, reset or
-    /// terminate leads on).
+    /// stepFailed is Step Mode after an fmi3Discard of a step the model computed in part,
+    /// from which only a restore, reset or terminate leads on: a discard of a step not
+    /// computed at all keeps Step Mode).
     pub const fn name_in(self, v: Version) -> &'static str {
         match (v, self) {
             (Version::Fmi3, MachineState::Instantiated) => "Instantiated",
@@ -574,11 +575,18 @@ impl<M: CoSimModel> Instance<M> {
         let outcome = match self.model.do_step(t, h, &mut self.log) {
             Ok(o) => o,
             Err(e) if e.kind == ErrorKind::Discard => {
-                // Nothing was computed: the instance stays at its time, in stepFailed.
-                self.state = MachineState::StepFailed;
+                // Nothing was computed: the instance stays at its time. FMI 2.0 then allows
+                // only a restore, a reset or terminate (stepFailed). FMI 3.0's fmi3Discard
+                // leaves the FMU "in the same state as before the call" (§2.2.3), from which
+                // a master may retry (other inputs, a smaller step): it stays in Step Mode.
+                let (state, retry) = match self.version {
+                    Version::Fmi2 => (MachineState::StepFailed, ""),
+                    Version::Fmi3 => (MachineState::StepComplete, ": the step may be retried"),
+                };
+                self.state = state;
                 self.last_successful_time = self.time;
                 return Err(Fail::Discard(format!(
-                    "{}; the step [{t}, {end}] was not computed, the instance stays at t = {} (state {})",
+                    "{}; the step [{t}, {end}] was not computed, the instance stays at t = {} (state {}{retry})",
                     e.message,
                     self.time,
                     self.state_name()

@@ -14,10 +14,12 @@ use fmi3::types::*;
 use std::ffi::{CStr, CString};
 use std::sync::Mutex;
 
-/// `x' = -k x` per element, `k` a fixed parameter array, `x` outputs.
+/// `x' = -k x` per element, `k` a fixed parameter array, `x` outputs; a step with the input
+/// `u` above 1 is discarded (nothing computed).
 struct Decay {
     k: [f64; 3],
     x: [f64; 3],
+    u: f64,
 }
 
 const TIME: [Variable; 1] = [Variable::real("time", 0).independent()];
@@ -33,7 +35,8 @@ const X: [Variable; 3] = block(
     indexed_names!("x"; 1 2 3),
     ["state", "state", "state"],
 );
-static TABLE: [Variable; 7] = concat(&[&TIME, &K, &X]);
+const U: [Variable; 1] = [Variable::real("u", 300).input(0.0)];
+static TABLE: [Variable; 8] = concat(&[&TIME, &K, &X, &U]);
 
 impl CoSimModel for Decay {
     const INFO: ModelInfo = ModelInfo::new("decay", "Decay");
@@ -42,35 +45,41 @@ impl CoSimModel for Decay {
         Ok(Decay {
             k: [1.0; 3],
             x: [1.0; 3],
+            u: 0.0,
         })
     }
     fn get_real(&self, vr: u32) -> Result<f64, ModelError> {
         match vr {
             100..=102 => Ok(self.k[(vr - 100) as usize]),
             200..=202 => Ok(self.x[(vr - 200) as usize]),
+            300 => Ok(self.u),
             _ => Err(ModelError::unknown_vr(vr)),
         }
     }
     fn set_real(&mut self, vr: u32, v: f64) -> Result<(), ModelError> {
         match vr {
             100..=102 => self.k[(vr - 100) as usize] = v,
+            300 => self.u = v,
             _ => return Err(ModelError::unknown_vr(vr)),
         }
         Ok(())
     }
     fn do_step(&mut self, _t: f64, h: f64, _: &mut Log) -> Result<StepOutcome, ModelError> {
+        if self.u > 1.0 {
+            return Err(ModelError::discard(format!("u = {} > 1", self.u)));
+        }
         for (x, k) in self.x.iter_mut().zip(self.k) {
             *x *= (-k * h).exp();
         }
         Ok(StepOutcome::Complete)
     }
     fn save_state(&self, out: &mut Vec<u8>) {
-        for v in self.k.iter().chain(&self.x) {
+        for v in self.k.iter().chain(&self.x).chain([&self.u]) {
             out.extend_from_slice(&v.to_le_bytes());
         }
     }
     fn restore_state(&mut self, b: &[u8]) -> Result<(), ModelError> {
-        if b.len() != 48 {
+        if b.len() != 56 {
             return Err(ModelError::invalid("bad state"));
         }
         let v: Vec<f64> = b
@@ -78,7 +87,8 @@ impl CoSimModel for Decay {
             .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
             .collect();
         self.k.copy_from_slice(&v[..3]);
-        self.x.copy_from_slice(&v[3..]);
+        self.x.copy_from_slice(&v[3..6]);
+        self.u = v[6];
         Ok(())
     }
 }
@@ -391,5 +401,31 @@ fn one_refused_element_refuses_the_whole_call_and_is_named() {
     }
     assert_eq!(set(&[100], &[0.5, 0.25, 0.0]), fmi3Status::OK);
     assert_eq!(get(c, &[100], 3).1[..3], [0.5, 0.25, 0.0]);
+    unsafe { f::free_instance::<Decay>(c) };
+}
+
+#[test]
+fn a_discarded_step_stays_in_step_mode_and_a_retry_succeeds() {
+    let c = in_step_mode(13, true);
+    let set_u = |u: f64| unsafe {
+        f::set_float64::<Decay>(c, layout(), [300u32].as_ptr(), 1, [u].as_ptr(), 1)
+    };
+    let step = |h: f64| {
+        let (mut e, mut t, mut r, mut last) = (true, true, true, -1.0);
+        let s = unsafe { f::do_step::<Decay>(c, 0.0, h, 1, &mut e, &mut t, &mut r, &mut last) };
+        (s, last)
+    };
+    assert_eq!(set_u(2.0), fmi3Status::OK);
+    assert_eq!(step(0.5), (fmi3Status::Discard, 0.0));
+    let log = take_log(13);
+    assert!(
+        log.contains("u = 2 > 1") && log.contains("(state Step Mode: the step may be retried)"),
+        "{log}"
+    );
+    assert_eq!(get(c, &[200], 3).1[..3], [1.0; 3], "nothing computed");
+    // FMI 3.0 §2.2.3: the FMU is as before the call, so the master retries with another input.
+    assert_eq!(set_u(0.0), fmi3Status::OK);
+    assert_eq!(step(0.5), (fmi3Status::OK, 0.5));
+    assert_eq!(get(c, &[200], 3).1[..3], [(-0.5f64).exp(); 3]);
     unsafe { f::free_instance::<Decay>(c) };
 }

@@ -4,6 +4,7 @@
 use reliability::abi;
 use reliability::binaries::Which;
 use reliability::fmu::Loaded;
+use reliability::fuzz::Std;
 use reliability::slave::Slave;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -132,12 +133,8 @@ fn a_diverging_step_is_a_discard_at_the_step_start_with_the_reason() {
     let ftc = loaded(Which::Ftc);
     let mut s = Slave::new(&ftc, "diverging-ftc", None).unwrap();
     s.initialize(0.0, &[], &[("controller", 1)]).unwrap();
-    let y: Vec<u32> = (1..=12).map(|i| ftc.vr(&format!("y[{i}]"))).collect();
-    let cmd: Vec<u32> = (1..=8)
-        .map(|i| ftc.vr(&format!("Omega_cmd[{i}]")))
-        .collect();
-    let mut hostile = [0.0; 12];
-    hostile[9] = 1e3;
+    let (y, cmd) = measurements_and_commands(&ftc);
+    let hostile = ROLL_RATE_1E3;
     let mut out = [0.0; 8];
     for k in 0.. {
         assert!(
@@ -161,6 +158,22 @@ fn a_diverging_step_is_a_discard_at_the_step_start_with_the_reason() {
         assert!(out.iter().all(|w| (0.0..=800.0).contains(w)), "{out:?}");
     }
 }
+
+/// The controller's value references of `y[1..12]` and `Omega_cmd[1..8]`.
+fn measurements_and_commands(ftc: &Loaded) -> (Vec<u32>, Vec<u32>) {
+    let y = (1..=12).map(|i| ftc.vr(&format!("y[{i}]"))).collect();
+    let cmd = (1..=8)
+        .map(|i| ftc.vr(&format!("Omega_cmd[{i}]")))
+        .collect();
+    (y, cmd)
+}
+
+/// Measurements that diverge the controller (design A) in about 20 ms: a roll rate of 1e3 rad/s.
+const ROLL_RATE_1E3: [f64; 12] = {
+    let mut y = [0.0; 12];
+    y[9] = 1e3;
+    y
+};
 
 fn check_discard(s: &mut Slave, reason: &str) {
     let r = s.step(1e-3);
@@ -657,4 +670,104 @@ fn a_resigned_state_with_non_canonical_gains_text_is_refused() {
     assert!(s.state_bytes().unwrap() == good, "the instance changed");
     assert_eq!(load_state(&s, &good), (abi::OK, abi::OK));
     assert_eq!(s.step(1e-3), abi::OK);
+}
+
+/// F14: after an `fmi3DoStep` that returned `fmi3Discard`, the FMU refused every further
+/// `fmi3DoStep` (FMI 2.0's stepFailed, which the FMI 3.0 layer shares). FMI 3.0 §2.2.3: a
+/// discard leaves the FMU "in the same state as before the call", and a master may retry with
+/// other arguments. The FMI 3.0 instance now stays in Step Mode and takes the retry, which
+/// computes, bit for bit, what an instance that never saw the discarded step computes. (This
+/// controller is past saving when it diverges, so both discard again; fmi3/tests/abi.rs shows
+/// a retry that succeeds.) FMI 2.0 keeps stepFailed, where a retry is an illegal call.
+#[test]
+fn an_fmi3_discarded_step_leaves_no_trace_and_may_be_retried() {
+    const H: f64 = 1e-3;
+    let ftc = loaded(Which::Ftc);
+    let (y, cmd) = measurements_and_commands(&ftc);
+    // F3's case until the controller diverges; then calm.
+    let hostile = ROLL_RATE_1E3;
+    let calm = [0.0; 12];
+    let new = |name: &str, std: Std| {
+        let mut s = Slave::new_in(&ftc, name, None, std).unwrap();
+        s.initialize(0.0, &[], &[("controller", 1)]).unwrap();
+        s
+    };
+    // Hostile steps until the first discard; `k` steps went through before it.
+    let until_discard = |s: &mut Slave| {
+        for k in 0..1000 {
+            assert_eq!(s.set_reals(&y, &hostile), abi::OK);
+            match s.step_to(H, (k + 1) as f64 * H) {
+                r if r == abi::DISCARD => return k,
+                r => assert_eq!(r, abi::OK, "step {k}"),
+            }
+        }
+        panic!("the controller did not diverge: the case lost its point");
+    };
+    let next = |k: usize| (k + 1) as f64 * H;
+
+    let mut retried = new("retried", Std::Fmi3);
+    let k = until_discard(&mut retried);
+    let said = |s: &Slave| {
+        s.messages()
+            .iter()
+            .rev()
+            .find(|m| m.status == abi::DISCARD)
+            .map(|m| m.message.clone())
+            .unwrap_or_default()
+    };
+    assert!(
+        said(&retried).contains("(state Step Mode: the step may be retried)"),
+        "{}",
+        said(&retried)
+    );
+    assert_eq!(
+        retried.set_reals(&y, &calm),
+        abi::OK,
+        "inputs are settable in Step Mode"
+    );
+    let retry = retried.step_to(H, next(k));
+    assert_ne!(
+        retry,
+        abi::ERROR,
+        "the retry was refused: {}",
+        last_error(&retried)
+    );
+
+    let mut never = new("never-discarded", Std::Fmi3);
+    for j in 0..k {
+        assert_eq!(never.set_reals(&y, &hostile), abi::OK);
+        assert_eq!(never.step_to(H, next(j)), abi::OK);
+    }
+    assert_eq!(never.set_reals(&y, &calm), abi::OK);
+    assert_eq!(
+        never.step_to(H, next(k)),
+        retry,
+        "the retry and a first try differ"
+    );
+
+    let (mut a, mut b) = ([0.0; 8], [0.0; 8]);
+    assert_eq!(retried.get_reals(&cmd, &mut a), abi::OK);
+    assert_eq!(never.get_reals(&cmd, &mut b), abi::OK);
+    assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "Omega_cmd");
+    // The model state itself (the serialized FMUstate without its header and checksum).
+    let payload = |b: Vec<u8>| b[80..b.len() - 32].to_vec();
+    assert!(
+        payload(retried.state_bytes().unwrap()) == payload(never.state_bytes().unwrap()),
+        "the discarded step left a trace in the model state"
+    );
+
+    // FMI 2.0: stepFailed, from which neither the inputs nor a step are accepted.
+    let mut fmi2 = new("fmi2", Std::Fmi2);
+    assert_eq!(
+        until_discard(&mut fmi2),
+        k,
+        "the same step discards through FMI 2.0"
+    );
+    assert_eq!(fmi2.set_reals(&y, &calm), abi::ERROR);
+    assert_eq!(fmi2.step_to(H, next(k)), abi::ERROR);
+    assert!(
+        last_error(&fmi2).contains("Illegal call sequence"),
+        "{}",
+        last_error(&fmi2)
+    );
 }

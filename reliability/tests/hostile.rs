@@ -54,9 +54,10 @@ enum End {
     Stopped { status: i32, t: f64, reason: String },
 }
 
-/// An FMI 3.0 message in FMI 2.0's words: its function and state names.
+/// An FMI 3.0 message in FMI 2.0's words: its function and state names (after a discard FMI
+/// 3.0 stays in Step Mode, where FMI 2.0 is in stepFailed).
 fn fmi2_words(m: &str) -> String {
-    m.replace("Step Mode after fmi3Discard", "stepFailed")
+    m.replace("Step Mode: the step may be retried", "stepFailed")
         .replace("fmi3", "fmi2")
 }
 

@@ -241,7 +241,8 @@ impl F {
     /// The state table of `std`: may `self` be called in `m`?
     ///
     /// FMI 3.0 (FMI 3.0.2 §2.3, §4.2; the states numbered as FMI 2.0's, docs/fmi.md "FMI
-    /// 3.0": Step Mode = stepComplete, "Step Mode after fmi3Discard" = stepFailed):
+    /// 3.0": Step Mode = stepComplete; an fmi3Discard of fmi3DoStep leaves the FMU in Step
+    /// Mode, §2.2.3, so stepFailed is not reached through the FMI 3.0 ABI):
     /// - super state *FMU State Settable* (every state but *fatal*, which FMI 3.0 leaves
     ///   through fmi3FreeInstance only): fmi3SetDebugLogging, fmi3Reset, fmi3FreeInstance and
     ///   the six FMU-state functions;

@@ -1862,12 +1862,25 @@ impl<'h> World<'h> {
                 sh.time = end;
                 sh.last_successful_time = end;
             } else if r == abi::DISCARD {
-                self.inst_mut(w, s).sh.m = M::StepFailed;
+                // FMI 2.0: stepFailed. FMI 3.0 (§2.2.3): fmi3Discard leaves the FMU "in the
+                // same state as before the call", so Step Mode at the same time, and the step
+                // may be retried.
+                let after = match self.std {
+                    Std::Fmi2 => M::StepFailed,
+                    Std::Fmi3 => M::StepComplete,
+                };
+                self.inst_mut(w, s).sh.m = after;
                 let b = self.probe(w, s).expect("not fatal");
                 let hd = Header::parse(&b).expect("probed");
                 // Nothing computed: the FMU stays at its own time (which may differ from the
-                // master's t_k within the tolerance), or reached a point of the step.
-                if !(hd.time == time || (hd.time >= tk && hd.time <= end)) {
+                // master's t_k within the tolerance), or (FMI 2.0) reached a point of the step.
+                if self.std == Std::Fmi3 && hd.time != time {
+                    violation!(
+                        self,
+                        "an fmi3Discard moved the FMU from t = {time} to {}: it must leave the FMU in the state before the call",
+                        hd.time
+                    );
+                } else if !(hd.time == time || (hd.time >= tk && hd.time <= end)) {
                     violation!(
                         self,
                         "a discarded step reached {} outside [{tk}, {end}]",
@@ -1875,7 +1888,7 @@ impl<'h> World<'h> {
                     );
                 }
                 let sh = &mut self.inst_mut(w, s).sh;
-                sh.m = M::StepFailed;
+                sh.m = after;
                 sh.time = hd.time;
                 sh.last_successful_time = hd.time;
                 if msgs.is_empty() && self.inst(w, s).logger {
