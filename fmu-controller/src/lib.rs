@@ -165,7 +165,7 @@ impl ControllerFmu {
                 "no file: fmuResourceLocation was given; using the gains compiled into the \
                  binary (the same file as resources/{RESOURCE_GAINS})"
             ));
-            return Ok((Gains::bundled(), GainsSource::Compiled));
+            return Ok((parsed_gains::bundled(), GainsSource::Compiled));
         };
         let path = dir.join(RESOURCE_GAINS);
         match ftc::gains::read_file(&path) {
@@ -181,7 +181,7 @@ impl ControllerFmu {
                     "cannot read {}: {e}; using the gains compiled into the binary",
                     path.display()
                 ));
-                Ok((Gains::bundled(), GainsSource::Compiled))
+                Ok((parsed_gains::bundled(), GainsSource::Compiled))
             }
         }
     }
