@@ -360,6 +360,55 @@ mod tests {
     }
 
     #[test]
+    fn each_array_is_visited_with_its_range_after_the_whole_call_is_checked() {
+        let l = Layout::new(&TABLE).unwrap();
+        let visits = |vrs: &[u32], n| {
+            let mut seen = Vec::new();
+            let r = l.for_each_array(vrs, VarType::Real, n, |vr, range| {
+                seen.push((vr, range));
+                Ok(())
+            });
+            let why = |e| match e {
+                Fail::Arg(m) => m,
+                other => format!("not an argument error: {other:?}"),
+            };
+            (r.map_err(why), seen)
+        };
+        assert_eq!(
+            visits(&[100, 0, 100], 7),
+            (Ok(()), vec![(100, 0..3), (0, 3..4), (100, 4..7)])
+        );
+        assert_eq!(visits(&[], 0), (Ok(()), vec![]));
+        // A wrong count, an element's reference, another type, an unknown reference, each
+        // after a valid one: refused before the first visit.
+        for (vrs, n, why) in [
+            (
+                &[100u32, 0][..],
+                5,
+                "nValues = 5, but the 2 value references hold 4 values",
+            ),
+            (&[100, 0], 3, "nValues = 3"),
+            (&[0, 101], 2, "element 2 of the array \"y\""),
+            (&[0, 200], 2, "\"k\" of type Int32, not Float64"),
+            (&[0, 7], 2, "unknown value reference 7"),
+        ] {
+            let (r, seen) = visits(vrs, n);
+            assert!(r.as_ref().is_err_and(|e| e.contains(why)), "{vrs:?}: {r:?}");
+            assert!(seen.is_empty(), "{vrs:?}: visited {seen:?}");
+        }
+        // More references than the sizes kept from the check: the later ones looked up again.
+        let many = vec![0u32; 40];
+        let (r, seen) = visits(&many, 40);
+        assert_eq!(r, Ok(()));
+        assert_eq!(seen.len(), 40);
+        assert!(
+            seen.iter()
+                .enumerate()
+                .all(|(k, (vr, range))| *vr == 0 && *range == (k..k + 1))
+        );
+    }
+
+    #[test]
     fn a_broken_block_is_refused_by_name() {
         static BAD: [Variable; 3] = {
             let mut y = Y;
