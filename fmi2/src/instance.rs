@@ -778,19 +778,15 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     /// May the Reals with value references `first_vr, first_vr + 1, …` (an FMI 3.0 array) be
-    /// set to `values` now? The rules of [`Instance::set_real`]. The table is sorted by value
-    /// reference without repeats, so the run is the table's entries from `first_vr`'s position
-    /// when the last of them has the last reference: one lookup and one comparison for the run.
+    /// set to `values` now? The rules of [`Instance::set_real`], with one lookup for the run:
+    /// the entries from `first_vr`'s position ([`table::consecutive`]).
     #[inline]
     pub fn validate_real_run(&self, first_vr: u32, values: &[f64]) -> Result<(), Fail> {
-        let Some(last) = values.len().checked_sub(1) else {
+        if values.is_empty() {
             return Ok(());
-        };
+        }
         let (start, _) = var::<M>(self.index, first_vr, VarType::Real)?;
-        let run = M::VARIABLES.get(start..=start + last).filter(|run| {
-            run.last().map(|v| u64::from(v.vr)) == Some(u64::from(first_vr) + last as u64)
-        });
-        let Some(run) = run else {
+        let Some(run) = table::consecutive(M::VARIABLES, start, first_vr, values.len()) else {
             return Err(self.missing_from_run(first_vr, values.len()));
         };
         for (k, (v, &x)) in run.iter().zip(values).enumerate() {
@@ -1096,7 +1092,7 @@ mod tests {
     }
 
     #[test]
-    fn a_refusal_names_the_state_of_its_standard_and_a_run_stops_at_the_last_reference() {
+    fn a_refusal_names_the_state_of_its_standard_and_a_run_ends_at_the_largest_reference() {
         let v = Variable::real("k", 3).parameter(1.0);
         let e = settable_in(&v, S::StepComplete, Version::Fmi3).unwrap_err();
         assert!(e.contains("in state Step Mode"), "{e}");

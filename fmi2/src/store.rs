@@ -125,15 +125,12 @@ impl<const N: usize> Store<N> {
     }
 
     /// The stored values of the `len` table entries from position `start`, if they are stored
-    /// Reals with the references `first_vr, first_vr + 1, …` (sorted references without
-    /// repeats: then the last one has the last reference).
+    /// Reals with the references `first_vr, first_vr + 1, …` ([`table::consecutive`]).
     #[inline]
     fn stored_real_run(&self, start: usize, first_vr: u32, len: usize) -> Option<&[f64]> {
-        let run = self.vars.get(start..start + len)?;
-        let last_vr = u64::from(first_vr) + len as u64 - 1;
-        let fits = run.last().is_none_or(|v| u64::from(v.vr) == last_vr)
-            && run.iter().all(|v| v.ty == VarType::Real && is_stored(v));
-        fits.then(|| &self.reals[start..start + len])
+        let run = table::consecutive(self.vars, start, first_vr, len)?;
+        let stored = run.iter().all(|v| v.ty == VarType::Real && is_stored(v));
+        stored.then(|| &self.reals[start..start + len])
     }
 
     /// Append every stored value (little-endian; see [`crate::state`]).

@@ -694,6 +694,27 @@ pub fn lookup(vars: &[Variable], vr: u32) -> Option<usize> {
     vars.binary_search_by_key(&vr, |v| v.vr).ok()
 }
 
+/// The `len` entries of a validated table from position `start`, if their value references are
+/// `first_vr, first_vr + 1, …` (a vector the master passes whole). References strictly
+/// increase in a validated table, so that holds exactly when the first entry has the first
+/// reference and the last the last: two comparisons, whatever the length.
+#[inline]
+pub fn consecutive(
+    vars: &[Variable],
+    start: usize,
+    first_vr: u32,
+    len: usize,
+) -> Option<&[Variable]> {
+    let run = vars.get(start..start.checked_add(len)?)?;
+    let ends_fit = match (run.first(), run.last()) {
+        (Some(first), Some(last)) => {
+            first.vr == first_vr && u64::from(last.vr) == u64::from(first_vr) + len as u64 - 1
+        }
+        _ => true,
+    };
+    ends_fit.then_some(run)
+}
+
 /// Table positions by value reference: what [`lookup`] answers, in O(1) for the per-step
 /// calls (fmi2GetReal/SetReal, a `Store`'s reads and writes), where three binary searches
 /// per value made the FMI layer cost several times the model's own step (docs/performance.md).
@@ -701,24 +722,49 @@ pub fn lookup(vars: &[Variable], vr: u32) -> Option<usize> {
 #[derive(Debug, PartialEq)]
 pub struct VrIndex {
     vars: &'static [Variable],
-    /// `positions[vr]` = table position + 1 (0 = no such vr); None when the value references
-    /// are too sparse for a dense array (then [`VrIndex::get`] binary-searches).
-    positions: Option<Box<[u16]>>,
+    /// None when the value references are too sparse for a dense array (then
+    /// [`VrIndex::get`] binary-searches).
+    positions: Option<DensePositions>,
 }
 
 /// Largest value reference a dense index is built for (a 128 KiB array at most).
 const DENSE_LIMIT: u32 = 1 << 16;
 
+/// Positions by value reference in one array: `slots[vr]` = position + 1 (0 = none). The
+/// O(1) lookup of [`VrIndex`] (table positions) and of the FMI 3.0 layout (its arrays).
+#[derive(Debug, PartialEq)]
+pub struct DensePositions {
+    slots: Box<[u16]>,
+}
+
+impl DensePositions {
+    /// Position `i` for the `i`-th value reference of `vrs`; None when a reference reaches
+    /// [`DENSE_LIMIT`] or there are more positions than a `u16` counts.
+    pub fn new(vrs: impl ExactSizeIterator<Item = u32> + Clone) -> Option<Self> {
+        let max = vrs.clone().max().unwrap_or(0);
+        if max >= DENSE_LIMIT || vrs.len() >= usize::from(u16::MAX) {
+            return None;
+        }
+        let mut slots = vec![0u16; max as usize + 1].into_boxed_slice();
+        for (i, vr) in vrs.enumerate() {
+            slots[vr as usize] = i as u16 + 1;
+        }
+        Some(DensePositions { slots })
+    }
+
+    /// The position of `vr`, if it has one.
+    #[inline]
+    pub fn get(&self, vr: u32) -> Option<usize> {
+        match self.slots.get(vr as usize) {
+            Some(&i) if i > 0 => Some(usize::from(i) - 1),
+            _ => None,
+        }
+    }
+}
+
 impl VrIndex {
     fn new(vars: &'static [Variable]) -> Self {
-        let max = vars.iter().map(|v| v.vr).max().unwrap_or(0);
-        let positions = (max < DENSE_LIMIT && vars.len() < usize::from(u16::MAX)).then(|| {
-            let mut p = vec![0u16; max as usize + 1].into_boxed_slice();
-            for (i, v) in vars.iter().enumerate() {
-                p[v.vr as usize] = i as u16 + 1;
-            }
-            p
-        });
+        let positions = DensePositions::new(vars.iter().map(|v| v.vr));
         VrIndex { vars, positions }
     }
 
@@ -726,10 +772,7 @@ impl VrIndex {
     #[inline]
     pub fn get(&self, vr: u32) -> Option<usize> {
         match &self.positions {
-            Some(p) => match p.get(vr as usize) {
-                Some(&i) if i > 0 => Some(usize::from(i) - 1),
-                _ => None,
-            },
+            Some(p) => p.get(vr),
             None => lookup(self.vars, vr),
         }
     }
@@ -752,6 +795,24 @@ pub fn index_of(vars: &'static [Variable]) -> &'static VrIndex {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_run_of_consecutive_references_is_found_by_its_ends() {
+        static VARS: [Variable; 4] = [
+            Variable::real("a", 1).input(0.0),
+            Variable::real("b", 2).input(0.0),
+            Variable::real("c", 3).input(0.0),
+            Variable::real("d", 5).input(0.0),
+        ];
+        assert_eq!(consecutive(&VARS, 0, 1, 3).map(<[_]>::len), Some(3));
+        assert_eq!(consecutive(&VARS, 1, 2, 1).map(<[_]>::len), Some(1));
+        assert_eq!(consecutive(&VARS, 4, 9, 0).map(<[_]>::len), Some(0));
+        // A gap (3 → 5), a first reference that is not at `start`, past the end.
+        assert!(consecutive(&VARS, 1, 2, 3).is_none());
+        assert!(consecutive(&VARS, 0, 2, 2).is_none());
+        assert!(consecutive(&VARS, 2, 3, 3).is_none());
+        assert!(consecutive(&VARS, usize::MAX, 1, 2).is_none());
+    }
 
     #[test]
     fn the_index_answers_as_the_binary_search() {

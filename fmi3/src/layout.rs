@@ -31,10 +31,10 @@ pub struct Layout {
     /// `owner[i]` = the FMI 3.0 variable that table entry `i` belongs to.
     owner: Vec<u32>,
     index: &'static table::VrIndex,
-    /// `by_vr[vr]` = 1 + the position in `vars` of the FMI 3.0 variable whose reference is
-    /// `vr` (0: none), when the references are dense enough for an array (as the core's
-    /// index): every getter and setter call starts with this lookup.
-    by_vr: Option<Box<[u16]>>,
+    /// The position in `vars` of the FMI 3.0 variable with a given reference, when the
+    /// references are dense enough for an array (as the core's index): every getter and
+    /// setter call starts with this lookup.
+    by_vr: Option<table::DensePositions>,
 }
 
 /// The FMI 3.0 type name of a table type.
@@ -134,7 +134,7 @@ impl Layout {
         if !problems.is_empty() {
             return Err(TableError { problems });
         }
-        let by_vr = dense_positions(&out);
+        let by_vr = table::DensePositions::new(out.iter().map(|v| v.vr));
         Ok(Layout {
             table: vars,
             vars: out,
@@ -152,10 +152,8 @@ impl Layout {
     /// The FMI 3.0 variable with value reference `vr`, or why there is none.
     #[inline]
     pub fn get(&self, vr: u32) -> Result<&Var3, String> {
-        if let Some(&k) = self.by_vr.as_ref().and_then(|d| d.get(vr as usize))
-            && k > 0
-        {
-            return Ok(&self.vars[usize::from(k) - 1]);
+        if let Some(k) = self.by_vr.as_ref().and_then(|d| d.get(vr)) {
+            return Ok(&self.vars[k]);
         }
         self.get_by_index(vr)
     }
@@ -250,20 +248,6 @@ impl Layout {
         }
         Ok(())
     }
-}
-
-/// The `by_vr` array of [`Layout`], if the references allow one (below 2^16, as many
-/// variables as a `u16` counts).
-fn dense_positions(vars: &[Var3]) -> Option<Box<[u16]>> {
-    let max = vars.iter().map(|v| v.vr).max()?;
-    if max >= 1 << 16 || vars.len() >= usize::from(u16::MAX) {
-        return None;
-    }
-    let mut by_vr = vec![0u16; max as usize + 1].into_boxed_slice();
-    for (k, v) in vars.iter().enumerate() {
-        by_vr[v.vr as usize] = k as u16 + 1;
-    }
-    Some(by_vr)
 }
 
 #[cold]
