@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OctorotorPlant" guid="{dbbcfb90-2f7b-19f5-df22-0a04c9d51e2d}" description="Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts (SPEC §2): rotor speeds in, measurements and the true signals out" author="octoftc" version="0.1.0" generationTool="fmi2 (octoftc) 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OctorotorPlant" guid="{dbbcfb90-2f7b-19f5-df22-0a04c9d51e2d}" description="Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts (SPEC §2): rotor speeds in, measurements and the true signals out" author="octoftc" version="0.1.0" generationTool="octoftc fmi-core 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="octorotor_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">

@@ -11,9 +11,9 @@
 //! | 3 | returns a model failure (fmi2Error, instance → error) |
 //! | 4 | computes half the step and asks to terminate (fmi2Discard) |
 
-use fmi2::state::{Reader, Writer};
-use fmi2::{
-    CoSimModel, Experiment, InstantiationInfo, Log, ModelError, ModelInfo, StepOutcome,
+use fmi_core::state::{Reader, Writer};
+use fmi_core::{
+    CoSimModel, Experiment, InstantiationInfo, Interface, Log, ModelError, ModelInfo, StepOutcome,
     Variability, Variable,
 };
 use std::fmt::Write as _;
@@ -98,108 +98,114 @@ impl SpringMass {
     }
 }
 
+/// The model information of the modelDescription.xml.
+pub const INFO: ModelInfo = ModelInfo::new("fmi2_fixture", "SpringMass")
+    .description("Damped spring-mass test model of the fmi2 layer")
+    .version("0.1.0")
+    .default_experiment(0.0, 10.0, 0.001);
+
+/// The variable table, sorted by value reference.
+pub static VARIABLES: [Variable; 19] = [
+    Variable::real("time", vr::TIME)
+        .independent()
+        .unit("s")
+        .describe("Simulation time"),
+    Variable::real("m", vr::M)
+        .parameter(1.0)
+        .unit("kg")
+        .min(1e-6)
+        .describe("Mass"),
+    Variable::real("k", vr::K)
+        .parameter(10.0)
+        .tunable()
+        .unit("N/m")
+        .min(0.0)
+        .describe("Spring stiffness"),
+    Variable::real("c", vr::C)
+        .parameter(0.5)
+        .tunable()
+        .unit("N.s/m")
+        .min(0.0)
+        .describe("Damping coefficient"),
+    Variable::real("x0", vr::X0)
+        .parameter(0.1)
+        .unit("m")
+        .describe("Initial position"),
+    Variable::real("v0", vr::V0)
+        .parameter(0.0)
+        .unit("m/s")
+        .describe("Initial velocity"),
+    Variable::real("F", vr::F)
+        .input(0.0)
+        .unit("N")
+        .describe("External force, held over each communication step"),
+    Variable::real("x", vr::X)
+        .output()
+        .unit("m")
+        .describe("Position")
+        .depends_on(&[])
+        .initial_depends_on(&[vr::X0]),
+    Variable::real("v", vr::V)
+        .output()
+        .unit("m/s")
+        .describe("Velocity")
+        .depends_on(&[])
+        .initial_depends_on(&[vr::V0]),
+    Variable::real("a", vr::A)
+        .output()
+        .unit("m/s2")
+        .describe("Acceleration (direct feed-through of F)")
+        .depends_on(&[vr::F])
+        .initial_depends_on(&[vr::M, vr::K, vr::C, vr::X0, vr::V0, vr::F]),
+    Variable::real("omega_n", vr::OMEGA_N)
+        .calculated_parameter()
+        .unit("rad/s")
+        .describe("Undamped natural frequency sqrt(k/m)")
+        .initial_depends_on(&[vr::M, vr::K]),
+    Variable::real("energy", vr::ENERGY)
+        .unit("J")
+        .describe("Kinetic plus spring energy"),
+    Variable::integer("substeps", vr::SUBSTEPS)
+        .parameter(10.0)
+        .min(1.0)
+        .max(1000.0)
+        .describe("RK4 substeps per communication step"),
+    Variable::integer("steps", vr::STEPS)
+        .output()
+        .describe("Completed communication steps")
+        .depends_on(&[])
+        .initial_depends_on(&[]),
+    Variable::boolean("moving", vr::MOVING)
+        .output()
+        .describe("|v| > 1e-6 m/s")
+        .depends_on(&[])
+        .initial_depends_on(&[vr::V0]),
+    Variable::string("label", vr::LABEL)
+        .parameter_str("spring")
+        .describe("Free text shown in status (1 to 64 bytes)"),
+    Variable::string("status", vr::STATUS)
+        .output()
+        .describe("\"<label>: <steps> steps\"")
+        .depends_on(&[])
+        .initial_depends_on(&[vr::LABEL]),
+    Variable::integer("fault_mode", vr::FAULT_MODE)
+        .parameter(0.0)
+        .variability(Variability::Tunable)
+        .min(0.0)
+        .max(4.0)
+        .describe("Test hook: 1 panic, 2 NaN state, 3 model error, 4 discard/terminate"),
+    Variable::boolean("enabled", vr::ENABLED)
+        .parameter(1.0)
+        .tunable()
+        .describe("Apply the force input F"),
+];
+
 impl CoSimModel for SpringMass {
-    const INFO: ModelInfo = ModelInfo::new("fmi2_fixture", "SpringMass")
-        .description("Damped spring-mass test model of the fmi2 layer")
-        .version("0.1.0")
-        .default_experiment(0.0, 10.0, 0.001);
+    fn interface(_: &InstantiationInfo) -> Result<&'static Interface, ModelError> {
+        Ok(Interface::compiled(&INFO, &VARIABLES)?)
+    }
 
-    const VARIABLES: &'static [Variable] = &[
-        Variable::real("time", vr::TIME)
-            .independent()
-            .unit("s")
-            .describe("Simulation time"),
-        Variable::real("m", vr::M)
-            .parameter(1.0)
-            .unit("kg")
-            .min(1e-6)
-            .describe("Mass"),
-        Variable::real("k", vr::K)
-            .parameter(10.0)
-            .tunable()
-            .unit("N/m")
-            .min(0.0)
-            .describe("Spring stiffness"),
-        Variable::real("c", vr::C)
-            .parameter(0.5)
-            .tunable()
-            .unit("N.s/m")
-            .min(0.0)
-            .describe("Damping coefficient"),
-        Variable::real("x0", vr::X0)
-            .parameter(0.1)
-            .unit("m")
-            .describe("Initial position"),
-        Variable::real("v0", vr::V0)
-            .parameter(0.0)
-            .unit("m/s")
-            .describe("Initial velocity"),
-        Variable::real("F", vr::F)
-            .input(0.0)
-            .unit("N")
-            .describe("External force, held over each communication step"),
-        Variable::real("x", vr::X)
-            .output()
-            .unit("m")
-            .describe("Position")
-            .depends_on(&[])
-            .initial_depends_on(&[vr::X0]),
-        Variable::real("v", vr::V)
-            .output()
-            .unit("m/s")
-            .describe("Velocity")
-            .depends_on(&[])
-            .initial_depends_on(&[vr::V0]),
-        Variable::real("a", vr::A)
-            .output()
-            .unit("m/s2")
-            .describe("Acceleration (direct feed-through of F)")
-            .depends_on(&[vr::F])
-            .initial_depends_on(&[vr::M, vr::K, vr::C, vr::X0, vr::V0, vr::F]),
-        Variable::real("omega_n", vr::OMEGA_N)
-            .calculated_parameter()
-            .unit("rad/s")
-            .describe("Undamped natural frequency sqrt(k/m)")
-            .initial_depends_on(&[vr::M, vr::K]),
-        Variable::real("energy", vr::ENERGY)
-            .unit("J")
-            .describe("Kinetic plus spring energy"),
-        Variable::integer("substeps", vr::SUBSTEPS)
-            .parameter(10.0)
-            .min(1.0)
-            .max(1000.0)
-            .describe("RK4 substeps per communication step"),
-        Variable::integer("steps", vr::STEPS)
-            .output()
-            .describe("Completed communication steps")
-            .depends_on(&[])
-            .initial_depends_on(&[]),
-        Variable::boolean("moving", vr::MOVING)
-            .output()
-            .describe("|v| > 1e-6 m/s")
-            .depends_on(&[])
-            .initial_depends_on(&[vr::V0]),
-        Variable::string("label", vr::LABEL)
-            .parameter_str("spring")
-            .describe("Free text shown in status (1 to 64 bytes)"),
-        Variable::string("status", vr::STATUS)
-            .output()
-            .describe("\"<label>: <steps> steps\"")
-            .depends_on(&[])
-            .initial_depends_on(&[vr::LABEL]),
-        Variable::integer("fault_mode", vr::FAULT_MODE)
-            .parameter(0.0)
-            .variability(Variability::Tunable)
-            .min(0.0)
-            .max(4.0)
-            .describe("Test hook: 1 panic, 2 NaN state, 3 model error, 4 discard/terminate"),
-        Variable::boolean("enabled", vr::ENABLED)
-            .parameter(1.0)
-            .tunable()
-            .describe("Apply the force input F"),
-    ];
-
-    fn new(_info: &InstantiationInfo) -> Result<Self, ModelError> {
+    fn new(_info: &InstantiationInfo, _: &'static Interface) -> Result<Self, ModelError> {
         let mut s = SpringMass {
             m: 1.0,
             k: 10.0,
@@ -423,7 +429,7 @@ mod tests {
         let xml = fmi2::model_description::<SpringMass>().unwrap();
         assert!(xml.contains("modelIdentifier=\"fmi2_fixture\""));
         assert!(xml.contains(&fmi2::guid::<SpringMass>()));
-        for v in SpringMass::VARIABLES {
+        for v in &VARIABLES {
             assert!(xml.contains(&format!("name=\"{}\"", v.name)), "{}", v.name);
         }
     }
@@ -436,7 +442,7 @@ mod tests {
             resource_dir: None,
             visible: false,
         };
-        let mut m = SpringMass::new(&info).unwrap();
+        let mut m = SpringMass::new(&info, fmi_core::interface::<SpringMass>().unwrap()).unwrap();
         m.c = 0.0;
         let mut log = Log::silent();
         m.exit_initialization(&mut log).unwrap();

@@ -1,6 +1,6 @@
 //! The [`export_fmi2!`](crate::export_fmi2) macro.
 
-/// Export a [`CoSimModel`](crate::CoSimModel) as an FMI 2.0 Co-Simulation binary.
+/// Export a [`CoSimModel`](fmi_core::CoSimModel) as an FMI 2.0 Co-Simulation binary.
 ///
 /// Emits, in the calling crate (which must be a `cdylib`), `#[unsafe(no_mangle)]` definitions
 /// of the 34 FMI 2.0 functions that a Co-Simulation master (fmpy's `FMU2Slave`) binds, each a
@@ -8,17 +8,17 @@
 ///
 /// - `fmi2rs_get_text(kind, buf, size) -> size_t`, which returns the modelDescription.xml,
 ///   the documentation table, the model identifier, GUID, name or description
-///   ([`crate::ffi::text_kind`]). The packager reads the XML from the built `.so` with it, so
+///   (`fmi_core::frame::text_kind`). The packager reads the XML from the built `.so` with it, so
 ///   the XML always comes from the very binary it is zipped with, and any number of FMU crates
 ///   can be packaged by one tool without linking them (two linked FMU crates would clash on the
 ///   `fmi2*` symbols).
-/// - a unit test `fmi2_export::model_description_is_valid` that validates the table and
+/// - a unit test `fmi2_export_tests::model_description_is_valid` that validates the table and
 ///   generates the XML, so every FMU crate's `cargo test` fails on an invalid table.
 ///
 /// Use it once per crate.
 #[macro_export]
 macro_rules! export_fmi2 {
-    ($model:ty) => {
+    (@exports $model:ty) => {
         #[doc(hidden)]
         pub mod fmi2_export {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
@@ -317,7 +317,7 @@ macro_rules! export_fmi2 {
             ) -> fmi2Status {
                 unsafe { f::get_string_status::<__M>(c, s, value) }
             }
-            /// Non-standard: the model's text artefacts (see `fmi2::ffi::text_kind`).
+            /// Non-standard: the model's text artefacts (see `fmi_core::frame::text_kind`).
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi2rs_get_text(
                 kind: ::core::ffi::c_int,
@@ -327,16 +327,26 @@ macro_rules! export_fmi2 {
                 unsafe { f::get_text::<__M>(kind, buf, size) }
             }
 
-            #[cfg(test)]
-            mod tests {
-                #[test]
-                fn model_description_is_valid() {
-                    if let Err(e) = $crate::model_description::<super::__M>() {
-                        panic!("{e}");
-                    }
+        }
+    };
+    ($model:ty) => {
+        $crate::export_fmi2!(@exports $model);
+        #[cfg(test)]
+        mod fmi2_export_tests {
+            #[allow(unused_imports)]
+            use super::*;
+            #[test]
+            fn model_description_is_valid() {
+                if let Err(e) = $crate::model_description::<$model>() {
+                    panic!("{e}");
                 }
             }
         }
+    };
+    // A model whose interface is built from its resources at instantiation (a generic FMU):
+    // no build-time modelDescription.xml to check, and the text export answers nothing.
+    ($model:ty, interface_at_instantiation) => {
+        $crate::export_fmi2!(@exports $model);
     };
 }
 

@@ -1,8 +1,10 @@
 //! The layer adds no heap allocation in fmi2DoStep, fmi2GetReal and fmi2SetReal: a counting
 //! global allocator watches the exported functions of a model defined here.
 
+use fmi_core::{
+    CoSimModel, InstantiationInfo, Interface, Log, ModelError, ModelInfo, StepOutcome, Variable,
+};
 use fmi2::types::*;
-use fmi2::{CoSimModel, InstantiationInfo, Log, ModelError, ModelInfo, StepOutcome, Variable};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -40,22 +42,26 @@ pub struct Lag {
     y: f64,
 }
 
+const INFO: ModelInfo = ModelInfo::new("lag", "Lag");
+static VARIABLES: [Variable; 4] = [
+    Variable::real("time", 0).independent(),
+    Variable::real("tau", 1)
+        .parameter(0.5)
+        .tunable()
+        .unit("s")
+        .min(1e-9),
+    Variable::real("u", 2).input(1.0),
+    Variable::real("y", 3)
+        .output()
+        .depends_on(&[])
+        .initial_depends_on(&[]),
+];
+
 impl CoSimModel for Lag {
-    const INFO: ModelInfo = ModelInfo::new("lag", "Lag");
-    const VARIABLES: &'static [Variable] = &[
-        Variable::real("time", 0).independent(),
-        Variable::real("tau", 1)
-            .parameter(0.5)
-            .tunable()
-            .unit("s")
-            .min(1e-9),
-        Variable::real("u", 2).input(1.0),
-        Variable::real("y", 3)
-            .output()
-            .depends_on(&[])
-            .initial_depends_on(&[]),
-    ];
-    fn new(_: &InstantiationInfo) -> Result<Self, ModelError> {
+    fn interface(_: &InstantiationInfo) -> Result<&'static Interface, ModelError> {
+        Ok(Interface::compiled(&INFO, &VARIABLES)?)
+    }
+    fn new(_: &InstantiationInfo, _: &'static Interface) -> Result<Self, ModelError> {
         Ok(Lag {
             tau: 0.5,
             u: 1.0,
@@ -83,10 +89,10 @@ impl CoSimModel for Lag {
         Ok(StepOutcome::Complete)
     }
     fn save_state(&self, out: &mut Vec<u8>) {
-        fmi2::state::Writer(out).f64s(&[self.tau, self.u, self.y]);
+        fmi_core::state::Writer(out).f64s(&[self.tau, self.u, self.y]);
     }
     fn restore_state(&mut self, b: &[u8]) -> Result<(), ModelError> {
-        let mut r = fmi2::state::Reader::new(b);
+        let mut r = fmi_core::state::Reader::new(b);
         let v = [r.f64(), r.f64(), r.f64()];
         let [Ok(tau), Ok(u), Ok(y)] = v else {
             return Err(ModelError::invalid("short state"));

@@ -1,6 +1,6 @@
 //! The [`export_fmi3!`](crate::export_fmi3) macro.
 
-/// Export a [`CoSimModel`](fmi2::CoSimModel) as an FMI 3.0 Co-Simulation binary.
+/// Export a [`CoSimModel`](fmi_core::CoSimModel) as an FMI 3.0 Co-Simulation binary.
 ///
 /// Emits, in the calling crate, `#[unsafe(no_mangle)]` definitions of every function of
 /// `fmi3Functions.h` (FMI 3.0), each forwarding to [`crate::ffi`]; the functions of Model
@@ -10,10 +10,10 @@
 /// and a unit test that generates the XML.
 ///
 /// The symbols are all `fmi3*`, so it can be used in the same `cdylib` as
-/// [`fmi2::export_fmi2!`]: one binary serves both standards (docs/fmi.md, "FMI 3.0").
+/// `fmi2::export_fmi2!`: one binary serves both standards (docs/fmi.md, "FMI 3.0").
 #[macro_export]
 macro_rules! export_fmi3 {
-    ($model:ty) => {
+    (@exports $model:ty) => {
         #[doc(hidden)]
         pub mod fmi3_export {
             #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
@@ -24,13 +24,6 @@ macro_rules! export_fmi3 {
             use $crate::types::*;
             type __M = $model;
             type VR = *const fmi3ValueReference;
-
-            fn __layout() -> f::LayoutRef {
-                static L: ::std::sync::OnceLock<f::LayoutRef> = ::std::sync::OnceLock::new();
-                *L.get_or_init(|| {
-                    $crate::layout::layout_of(<__M as $crate::fmi2::CoSimModel>::VARIABLES).ok()
-                })
-            }
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi3GetVersion() -> *const c_char {
@@ -62,7 +55,6 @@ macro_rules! export_fmi3 {
             ) -> fmi3Instance {
                 unsafe {
                     f::instantiate_co_simulation::<__M>(
-                        __layout(),
                         instanceName,
                         instantiationToken,
                         resourcePath,
@@ -194,7 +186,6 @@ macro_rules! export_fmi3 {
                 unsafe {
                     f::no_variables_of_type::<__M>(
                         c,
-                        __layout(),
                         "fmi3GetBinary",
                         "Binary",
                         false,
@@ -216,7 +207,6 @@ macro_rules! export_fmi3 {
                 unsafe {
                     f::no_variables_of_type::<__M>(
                         c,
-                        __layout(),
                         "fmi3SetBinary",
                         "Binary",
                         true,
@@ -234,16 +224,7 @@ macro_rules! export_fmi3 {
                 _values: *mut fmi3Clock,
             ) -> fmi3Status {
                 unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3GetClock",
-                        "Clock",
-                        false,
-                        vr,
-                        nvr,
-                        None,
-                    )
+                    f::no_variables_of_type::<__M>(c, "fmi3GetClock", "Clock", false, vr, nvr, None)
                 }
             }
             #[unsafe(no_mangle)]
@@ -254,16 +235,7 @@ macro_rules! export_fmi3 {
                 _values: *const fmi3BooleanIn,
             ) -> fmi3Status {
                 unsafe {
-                    f::no_variables_of_type::<__M>(
-                        c,
-                        __layout(),
-                        "fmi3SetClock",
-                        "Clock",
-                        true,
-                        vr,
-                        nvr,
-                        None,
-                    )
+                    f::no_variables_of_type::<__M>(c, "fmi3SetClock", "Clock", true, vr, nvr, None)
                 }
             }
             #[unsafe(no_mangle)]
@@ -629,16 +601,26 @@ macro_rules! export_fmi3 {
                 unsafe { f::get_text::<__M>(kind, buf, size) }
             }
 
-            #[cfg(test)]
-            mod tests {
-                #[test]
-                fn fmi3_model_description_is_valid() {
-                    if let Err(e) = $crate::model_description::<super::__M>() {
-                        panic!("{e}");
-                    }
+        }
+    };
+    ($model:ty) => {
+        $crate::export_fmi3!(@exports $model);
+        #[cfg(test)]
+        mod fmi3_export_tests {
+            #[allow(unused_imports)]
+            use super::*;
+            #[test]
+            fn fmi3_model_description_is_valid() {
+                if let Err(e) = $crate::model_description::<$model>() {
+                    panic!("{e}");
                 }
             }
         }
+    };
+    // A model whose interface is built from its resources at instantiation (a generic FMU):
+    // no build-time modelDescription.xml to check, and the text export answers nothing.
+    ($model:ty, interface_at_instantiation) => {
+        $crate::export_fmi3!(@exports $model);
     };
 }
 
@@ -725,8 +707,8 @@ pub const EXPORTED_FUNCTIONS: [&str; 75] = [
 /// The typed getters and setters inside [`export_fmi3!`](crate::export_fmi3), one pair per
 /// line: `served` types forward to the [`crate::ffi`] body of that name (which the shared core
 /// serves), `none` types — this FMU has no variables of them — to
-/// [`crate::ffi::no_variables_of_type`]. Expands in the export module, so `__M`, `__layout`,
-/// `f` and `VR` are the ones [`export_fmi3!`](crate::export_fmi3) defines there.
+/// [`crate::ffi::no_variables_of_type`]. Expands in the export module, so `__M`, `f` and `VR`
+/// are the ones [`export_fmi3!`](crate::export_fmi3) defines there.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! typed_access {
@@ -743,7 +725,7 @@ macro_rules! typed_access {
                 values: $ty,
                 nValues: usize,
             ) -> fmi3Status {
-                unsafe { f::$body::<__M>(c, __layout(), vr, nvr, values, nValues) }
+                unsafe { f::$body::<__M>(c, vr, nvr, values, nValues) }
             }
         )*
         $(
@@ -763,7 +745,6 @@ macro_rules! typed_access {
             unsafe {
                 f::no_variables_of_type::<__M>(
                     c,
-                    __layout(),
                     stringify!($name),
                     $xml,
                     $setter,

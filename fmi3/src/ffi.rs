@@ -1,10 +1,9 @@
 //! The bodies of the FMI 3.0 functions, generic over the model. [`crate::export_fmi3!`] emits
 //! one `#[unsafe(no_mangle)] extern "C"` wrapper per function that forwards here.
 //!
-//! Every body runs in the shared core's frame (`fmi2::ffi::call_in` with
-//! [`Version::Fmi3`]): the same panic boundary, instance header check, state machine, call
-//! trace and error report as the FMI 2.0 functions, on the same `Instance<M>`. What is FMI 3.0
-//! here: the argument lists, arrays (the Float64 functions, which a master calls every step,
+//! Every body runs in the shared core's frame (`fmi_core::frame::call` with [`Fmi3`]): the
+//! same panic boundary, instance header check, state machine, call trace and error report as
+//! the FMI 2.0 functions, on the core's `Instance<M, Fmi3>`. What is FMI 3.0 here: the argument lists, arrays (the Float64 functions, which a master calls every step,
 //! pass each array whole to the core's run methods through
 //! [`crate::layout::Layout::for_each_array`]; the other types expand a reference into its
 //! elements' table references with [`crate::layout::Layout::expand`]; both check `nValues`
@@ -12,37 +11,85 @@
 //! non-variadic `logMessage`, and the functions a Co-Simulation FMU without events does not
 //! support (each a logged `fmi3Error`).
 
+use crate::Fmi3;
 use crate::layout::{Layout, type_name};
 use crate::types::*;
-use core::ffi::c_char;
-use fmi2::ffi::{self as core_ffi, arg, c_str, call_in, slice, slice_mut};
-use fmi2::instance::{CallResult, Fail, Instance, Version, mask};
-use fmi2::logging::{Fmi3LogMessage, Log};
-use fmi2::model::{CoSimModel, InstantiationInfo};
-use fmi2::table::VarType;
-use fmi2::types::fmi2Status;
+use core::ffi::{CStr, c_char, c_void};
+use fmi_core::frame::{self, arg, c_str, instantiate_failed, slice, slice_mut};
+use fmi_core::instance::{CallResult, Fail, Instance, mask};
+use fmi_core::logging::{Log, Sink};
+use fmi_core::table::VarType;
+use fmi_core::{CoSimModel, InstantiationInfo, Status};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
-const V: Version = Version::Fmi3;
-
-/// The layout the export macro caches for its model; `None` if the table is invalid (then
-/// instantiation fails, so no instance function is reached with it).
-pub type LayoutRef = Option<&'static Layout>;
-
-fn layout(l: LayoutRef) -> Result<&'static Layout, Fail> {
-    l.ok_or_else(|| {
-        Fail::Arg("the variable table is invalid (see fmi3InstantiateCoSimulation)".into())
-    })
+/// The core's status as FMI 3.0's (the same values).
+#[inline(always)]
+pub fn status(s: Status) -> fmi3Status {
+    match s {
+        Status::OK => fmi3Status::OK,
+        Status::Warning => fmi3Status::Warning,
+        Status::Discard => fmi3Status::Discard,
+        Status::Error => fmi3Status::Error,
+        Status::Fatal => fmi3Status::Fatal,
+    }
 }
 
+/// What the FMI 3.0 layer keeps per instance: the array layout of its interface (made at
+/// instantiation, [`crate::layout::layout_of`]) and the scratch buffer an array reference is
+/// expanded into (kept, so a per-step call allocates only the first time).
+pub struct InstanceData {
+    pub layout: &'static Layout,
+    pub scratch: Vec<u32>,
+}
+
+#[inline(always)]
 unsafe fn call<M: CoSimModel>(
     c: fmi3Instance,
     fname: &'static str,
     allowed: u16,
-    body: impl FnOnce(&mut Instance<M>) -> CallResult,
+    body: impl FnOnce(&mut Instance<M, Fmi3>) -> CallResult,
 ) -> fmi3Status {
-    unsafe { call_in::<M>(c, V, fname, allowed, body) }.into()
+    status(unsafe { frame::call::<M, Fmi3>(c, fname, allowed, body) })
+}
+
+/// How the core's logger calls the host's `fmi3LogMessageCallback` (not variadic, no instance
+/// name, the status as a C enum).
+///
+/// # Safety
+/// `callback` is an `fmi3LogMessageCallback`.
+unsafe fn emit(
+    callback: *const (),
+    env: *mut c_void,
+    _instance_name: &CStr,
+    status_: Status,
+    category: &CStr,
+    message: &CStr,
+) {
+    // SAFETY: per the contract, `callback` is the host's fmi3LogMessageCallback.
+    let log: fmi3LogMessageCallback = unsafe { core::mem::transmute(callback) };
+    // SAFETY: both strings are NUL-terminated and alive for the call.
+    unsafe {
+        log(
+            env,
+            status(status_) as core::ffi::c_int,
+            category.as_ptr(),
+            message.as_ptr(),
+        )
+    };
+}
+
+/// The logger of an FMI 3.0 instance: `logMessage` may be NULL (FMI 3.0 allows it; the
+/// instance then logs nothing).
+fn logger(
+    log_message: Option<fmi3LogMessageCallback>,
+    env: fmi3InstanceEnvironment,
+    name: &str,
+    logging_on: bool,
+) -> Log {
+    // SAFETY: `emit` calls the pointer as the fmi3LogMessageCallback it is.
+    let sink = log_message.map(|l| unsafe { Sink::new(emit, l as *const ()) });
+    Log::new(sink, env, name, logging_on)
 }
 
 // ---- functions without an instance -------------------------------------------------------
@@ -57,7 +104,6 @@ pub fn get_version() -> *const c_char {
 /// Pointer arguments must be NULL or valid per FMI 3.0.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate_co_simulation<M: CoSimModel>(
-    l: LayoutRef,
     instance_name: fmi3String,
     instantiation_token: fmi3String,
     resource_path: fmi3String,
@@ -68,19 +114,19 @@ pub unsafe fn instantiate_co_simulation<M: CoSimModel>(
     _required_intermediate_variables: *const fmi3ValueReference,
     n_required_intermediate_variables: usize,
     instance_environment: fmi3InstanceEnvironment,
-    log_message: Option<Fmi3LogMessage>,
+    log_message: Option<fmi3LogMessageCallback>,
     _intermediate_update: Option<fmi3IntermediateUpdateCallback>,
 ) -> fmi3Instance {
     const F: &str = "fmi3InstantiateCoSimulation";
     catch_unwind(AssertUnwindSafe(|| {
         let name = unsafe { c_str(instance_name, "instanceName") };
-        let mut log = Log::new_fmi3(
+        let mut log = logger(
             log_message,
             instance_environment,
             name.as_deref().unwrap_or("?"),
             logging_on != 0,
         );
-        let mut fail = |msg: &str| core_ffi::instantiate_failed(&mut log, F, msg);
+        let mut fail = |msg: &str| instantiate_failed(&mut log, F, msg);
         let name = match name {
             Ok(n) if !n.is_empty() => n,
             Ok(_) => return fail("instanceName is empty"),
@@ -94,10 +140,6 @@ pub unsafe fn instantiate_co_simulation<M: CoSimModel>(
                 "{n_required_intermediate_variables} requiredIntermediateVariables given, but this FMU provides no intermediate update (providesIntermediateUpdate=\"false\")"
             ));
         }
-        if l.is_none() {
-            let e = crate::layout::layout_of(M::VARIABLES).err().map(|e| e.to_string());
-            return fail(&e.unwrap_or_else(|| "invalid variable table".into()));
-        }
         // FMI 3.0 passes a native path (with a trailing separator), not a URI.
         let location = unsafe { c_str(resource_path, "resourcePath") }
             .ok()
@@ -110,7 +152,7 @@ pub unsafe fn instantiate_co_simulation<M: CoSimModel>(
             visible: visible != 0,
         };
         let token = unsafe { c_str(instantiation_token, "instantiationToken") };
-        core_ffi::create_instance::<M>(V, log, F, "instantiationToken", token, info)
+        frame::create_instance::<M, Fmi3>(log, F, "instantiationToken", token, info)
     }))
     .unwrap_or(core::ptr::null_mut())
 }
@@ -125,17 +167,17 @@ pub unsafe fn instantiate_unsupported(
     instance_name: fmi3String,
     logging_on: fmi3BooleanIn,
     instance_environment: fmi3InstanceEnvironment,
-    log_message: Option<Fmi3LogMessage>,
+    log_message: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
     catch_unwind(AssertUnwindSafe(|| {
         let name = unsafe { c_str(instance_name, "instanceName") };
-        let mut log = Log::new_fmi3(
+        let mut log = logger(
             log_message,
             instance_environment,
             name.as_deref().unwrap_or("?"),
             logging_on != 0,
         );
-        core_ffi::instantiate_failed(
+        instantiate_failed(
             &mut log,
             fname,
             &format!("{interface} is not supported: this FMU implements Co-Simulation only"),
@@ -147,7 +189,7 @@ pub unsafe fn instantiate_unsupported(
 /// # Safety
 /// `c` NULL or a live instance.
 pub unsafe fn free_instance<M: CoSimModel>(c: fmi3Instance) {
-    unsafe { core_ffi::free_instance_in::<M>(c, V, "fmi3FreeInstance") }
+    unsafe { frame::free_instance::<M, Fmi3>(c, "fmi3FreeInstance") }
 }
 
 // ---- lifecycle -------------------------------------------------------------------------------
@@ -160,17 +202,15 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
     n: usize,
     categories: *const fmi3String,
 ) -> fmi3Status {
-    unsafe {
-        core_ffi::set_debug_logging_in::<M>(
+    status(unsafe {
+        frame::set_debug_logging::<M, Fmi3>(
             c,
-            V,
             "fmi3SetDebugLogging",
-            (logging_on != 0) as fmi2::types::fmi2Boolean,
+            logging_on != 0,
             n,
             categories,
         )
-    }
-    .into()
+    })
 }
 
 /// `fmi3EnterInitializationMode`: the experiment (FMI 2.0's fmi2SetupExperiment) and the mode
@@ -201,19 +241,19 @@ pub unsafe fn enter_initialization_mode<M: CoSimModel>(
 /// # Safety
 /// FMI 3.0 pointer contract.
 pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
-    unsafe { core_ffi::exit_initialization_mode_in::<M>(c, V, "fmi3ExitInitializationMode") }.into()
+    status(unsafe { frame::exit_initialization_mode::<M, Fmi3>(c, "fmi3ExitInitializationMode") })
 }
 
 /// # Safety
 /// FMI 3.0 pointer contract.
 pub unsafe fn terminate<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
-    unsafe { core_ffi::terminate_in::<M>(c, V, "fmi3Terminate") }.into()
+    status(unsafe { frame::terminate::<M, Fmi3>(c, "fmi3Terminate") })
 }
 
 /// # Safety
 /// FMI 3.0 pointer contract.
 pub unsafe fn reset<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
-    unsafe { core_ffi::reset_in::<M>(c, V, "fmi3Reset") }.into()
+    status(unsafe { frame::reset::<M, Fmi3>(c, "fmi3Reset") })
 }
 
 // ---- getters and setters ------------------------------------------------------------------
@@ -221,20 +261,20 @@ pub unsafe fn reset<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
 /// Run `f` on the table references of `vrs` (each array expanded), after checking types and
 /// that they hold `n_values` values. The expansion reuses the instance's scratch buffer.
 fn with_expanded<M: CoSimModel>(
-    i: &mut Instance<M>,
+    i: &mut Instance<M, Fmi3>,
     l: &Layout,
     vrs: &[u32],
     ty: VarType,
     n_values: usize,
-    f: impl FnOnce(&mut Instance<M>, &[u32]) -> CallResult,
+    f: impl FnOnce(&mut Instance<M, Fmi3>, &[u32]) -> CallResult,
 ) -> CallResult {
-    let mut ev = core::mem::take(&mut i.scratch);
+    let mut ev = core::mem::take(&mut i.data_mut().scratch);
     ev.clear();
     let r = match l.expand(vrs, ty, n_values, &mut ev) {
         Ok(()) => f(i, &ev),
         Err(m) => Err(Fail::Arg(m)),
     };
-    i.scratch = ev;
+    i.data_mut().scratch = ev;
     r
 }
 
@@ -242,17 +282,16 @@ fn with_expanded<M: CoSimModel>(
 #[allow(clippy::too_many_arguments)]
 unsafe fn get_frame<M: CoSimModel, T>(
     c: fmi3Instance,
-    l: LayoutRef,
     fname: &'static str,
     vr: *const fmi3ValueReference,
     nvr: usize,
     values: *mut T,
     n_values: usize,
-    read: impl FnOnce(&mut Instance<M>, &'static Layout, &[u32], &mut [T]) -> CallResult,
+    read: impl FnOnce(&mut Instance<M, Fmi3>, &'static Layout, &[u32], &mut [T]) -> CallResult,
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, fname, mask::GET, |i| {
-            let l = layout(l)?;
+            let l = i.data().layout;
             let vrs = slice(vr, nvr, "valueReferences")?;
             let out = slice_mut(values, n_values, "values")?;
             read(i, l, vrs, out)
@@ -264,17 +303,16 @@ unsafe fn get_frame<M: CoSimModel, T>(
 #[allow(clippy::too_many_arguments)]
 unsafe fn set_frame<M: CoSimModel, T>(
     c: fmi3Instance,
-    l: LayoutRef,
     fname: &'static str,
     vr: *const fmi3ValueReference,
     nvr: usize,
     values: *const T,
     n_values: usize,
-    write: impl FnOnce(&mut Instance<M>, &'static Layout, &[u32], &[T]) -> CallResult,
+    write: impl FnOnce(&mut Instance<M, Fmi3>, &'static Layout, &[u32], &[T]) -> CallResult,
 ) -> fmi3Status {
     unsafe {
         call::<M>(c, fname, mask::SET, |i| {
-            let l = layout(l)?;
+            let l = i.data().layout;
             let vrs = slice(vr, nvr, "valueReferences")?;
             let vals = slice(values, n_values, "values")?;
             write(i, l, vrs, vals)
@@ -292,13 +330,12 @@ macro_rules! accessor {
         /// FMI 3.0 pointer contract.
         pub unsafe fn $name<M: CoSimModel>(
             c: fmi3Instance,
-            l: LayoutRef,
             vr: *const fmi3ValueReference,
             nvr: usize,
             values: $ptr,
             n_values: usize,
         ) -> fmi3Status {
-            unsafe { $frame::<M, _>(c, l, $fname, vr, nvr, values, n_values, $body) }
+            unsafe { $frame::<M, _>(c, $fname, vr, nvr, values, n_values, $body) }
         }
     };
 }
@@ -328,7 +365,7 @@ accessor!(
         l.for_each_array(vrs, VarType::Real, out.len(), |vr, r| {
             i.get_real_run(vr, &mut out[r]).map(drop)
         })?;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 );
 
@@ -345,7 +382,7 @@ accessor!(
         l.for_each_array(vrs, VarType::Real, vals.len(), |vr, r| {
             i.write_real_run(vr, &vals[r])
         })?;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 );
 
@@ -433,7 +470,6 @@ accessor!(
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn no_variables_of_type<M: CoSimModel>(
     c: fmi3Instance,
-    l: LayoutRef,
     fname: &'static str,
     type_xml: &'static str,
     setter: bool,
@@ -442,15 +478,15 @@ pub unsafe fn no_variables_of_type<M: CoSimModel>(
     n_values: Option<usize>,
 ) -> fmi3Status {
     unsafe {
-        call::<M>(c, fname, if setter { mask::SET } else { mask::GET }, |_| {
-            let l = layout(l)?;
+        call::<M>(c, fname, if setter { mask::SET } else { mask::GET }, |i| {
+            let l = i.data().layout;
             let vrs = slice(vr, nvr, "valueReferences")?;
             match vrs.first() {
                 None if n_values.is_some_and(|n| n != 0) => Err(Fail::Arg(format!(
                     "nValues = {}, but the 0 value references hold 0 values",
                     n_values.unwrap_or(0)
                 ))),
-                None => Ok(fmi2Status::OK),
+                None => Ok(Status::OK),
                 Some(&vr) => {
                     let v = l.get(vr).map_err(Fail::Arg)?;
                     Err(Fail::Arg(format!(
@@ -469,19 +505,19 @@ pub unsafe fn no_variables_of_type<M: CoSimModel>(
 /// # Safety
 /// FMI 3.0 pointer contract.
 pub unsafe fn get_fmu_state<M: CoSimModel>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
-    unsafe { core_ffi::get_fmu_state_in::<M>(c, V, "fmi3GetFMUState", s) }.into()
+    status(unsafe { frame::get_fmu_state::<M, Fmi3>(c, "fmi3GetFMUState", s) })
 }
 
 /// # Safety
 /// FMI 3.0 pointer contract.
 pub unsafe fn set_fmu_state<M: CoSimModel>(c: fmi3Instance, s: fmi3FMUState) -> fmi3Status {
-    unsafe { core_ffi::set_fmu_state_in::<M>(c, V, "fmi3SetFMUState", s) }.into()
+    status(unsafe { frame::set_fmu_state::<M, Fmi3>(c, "fmi3SetFMUState", s) })
 }
 
 /// # Safety
 /// FMI 3.0 pointer contract.
 pub unsafe fn free_fmu_state<M: CoSimModel>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
-    unsafe { core_ffi::free_fmu_state_in::<M>(c, V, "fmi3FreeFMUState", s) }.into()
+    status(unsafe { frame::free_fmu_state::<M, Fmi3>(c, "fmi3FreeFMUState", s) })
 }
 
 /// # Safety
@@ -491,10 +527,9 @@ pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
     s: fmi3FMUState,
     size: *mut usize,
 ) -> fmi3Status {
-    unsafe {
-        core_ffi::serialized_fmu_state_size_in::<M>(c, V, "fmi3SerializedFMUStateSize", s, size)
-    }
-    .into()
+    status(unsafe {
+        frame::serialized_fmu_state_size::<M, Fmi3>(c, "fmi3SerializedFMUStateSize", s, size)
+    })
 }
 
 /// # Safety
@@ -505,8 +540,16 @@ pub unsafe fn serialize_fmu_state<M: CoSimModel>(
     buf: *mut fmi3Byte,
     size: usize,
 ) -> fmi3Status {
-    unsafe { core_ffi::serialize_fmu_state_in::<M>(c, V, "fmi3SerializeFMUState", s, buf, size) }
-        .into()
+    status(unsafe {
+        frame::serialize_fmu_state::<M, Fmi3>(
+            c,
+            "fmi3SerializeFMUState",
+            "fmi3SerializedFMUStateSize",
+            s,
+            buf,
+            size,
+        )
+    })
 }
 
 /// # Safety
@@ -517,10 +560,9 @@ pub unsafe fn deserialize_fmu_state<M: CoSimModel>(
     size: usize,
     s: *mut fmi3FMUState,
 ) -> fmi3Status {
-    unsafe {
-        core_ffi::de_serialize_fmu_state_in::<M>(c, V, "fmi3DeserializeFMUState", buf, size, s)
-    }
-    .into()
+    status(unsafe {
+        frame::deserialize_fmu_state::<M, Fmi3>(c, "fmi3DeserializeFMUState", buf, size, s)
+    })
 }
 
 // ---- stepping ---------------------------------------------------------------------------------
@@ -597,20 +639,16 @@ pub mod why {
 
 // ---- build-time introspection ------------------------------------------------------------------
 
-/// The texts `fmi3rs_get_text` returns (kinds as `fmi2::ffi::text_kind`; the model
+/// The texts `fmi3rs_get_text` returns (kinds as `fmi_core::frame::text_kind`; the model
 /// description is the FMI 3.0 one, the GUID the instantiation token).
 pub fn text<M: CoSimModel>(kind: i32) -> Result<String, String> {
-    use fmi2::ffi::text_kind;
-    match kind {
-        text_kind::MODEL_DESCRIPTION => {
-            crate::xml::model_description(&M::INFO, M::VARIABLES).map_err(|e| e.to_string())
-        }
-        k => fmi2::ffi::text::<M>(k),
-    }
+    frame::text::<M>(kind, |i| {
+        crate::xml::model_description(i.info(), i.variables()).map_err(|e| e.to_string())
+    })
 }
 
 /// # Safety
 /// `buf` NULL or `size` writable bytes.
 pub unsafe fn get_text<M: CoSimModel>(kind: i32, buf: *mut c_char, size: usize) -> usize {
-    unsafe { core_ffi::get_text_with(|k| text::<M>(k), kind, buf, size) }
+    unsafe { frame::get_text(|k| text::<M>(k), kind, buf, size) }
 }

@@ -1,5 +1,5 @@
 //! The FMI 3.0 view of a variable table: every indexed block of the table
-//! ([`fmi2::blocks::block`], marked in [`Variable::block`]) is one array variable, every other
+//! ([`fmi_core::blocks::block`], marked in [`Variable::block`]) is one array variable, every other
 //! variable a scalar. The table stays the only description: the FMI 2.0 layer reads its
 //! elements (`y[1]`…`y[12]`), this module groups them (`y`, `<Dimension start="12"/>`).
 //!
@@ -7,8 +7,8 @@
 //! reference and the shared core's index finds it in O(1); the other elements' references are
 //! not FMI 3.0 references (refused by name).
 
-use fmi2::instance::Fail;
-use fmi2::table::{self, TableError, VarType, Variable};
+use fmi_core::instance::Fail;
+use fmi_core::table::{self, TableError, VarType, Variable};
 
 /// One FMI 3.0 variable: `len` consecutive table entries from `first`.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,7 +54,7 @@ fn base_name(name: &str, index: u32) -> Option<&str> {
 }
 
 impl Layout {
-    /// Group a validated table (see [`fmi2::table::validate`]); a block whose elements are
+    /// Group a validated table (see [`fmi_core::table::validate`]); a block whose elements are
     /// not `base[1]`…`base[n]` with consecutive value references and the same type,
     /// causality, variability and initial is an error naming it.
     pub fn new(vars: &'static [Variable]) -> Result<Layout, TableError> {
@@ -279,7 +279,7 @@ fn count_mismatch(nvr: usize, total: usize, n_values: usize) -> String {
 }
 
 /// The [`Layout`] of a table, built on first use (at instantiation or XML generation) and
-/// kept for the process's life, like [`fmi2::table::index_of`].
+/// kept for the process's life, like [`fmi_core::table::index_of`].
 pub fn layout_of(vars: &'static [Variable]) -> Result<&'static Layout, TableError> {
     use std::sync::Mutex;
     static LAYOUTS: Mutex<Vec<&'static Layout>> = Mutex::new(Vec::new());
@@ -295,8 +295,8 @@ pub fn layout_of(vars: &'static [Variable]) -> Result<&'static Layout, TableErro
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2::blocks::{block, concat};
-    use fmi2::indexed_names;
+    use fmi_core::blocks::{block, concat};
+    use fmi_core::indexed_names;
 
     const T: [Variable; 1] = [Variable::real("time", 0).independent()];
     const Y: [Variable; 3] = block(

@@ -1,11 +1,11 @@
 //! FMI 3.0 `.fmu` archives (feature `package`): the layout of FMI 3.0 §2.5 —
 //! `binaries/<platform tuple>/<modelIdentifier>.<so|dll|dylib>` for every platform given —
-//! written by the shared, deterministic and atomic `fmi2::package::write_archive`.
+//! written by the shared, deterministic and atomic `fmi_core::package::write_archive`.
 //!
 //! The modelDescription.xml is read out of the first binary (`fmi3rs_get_text`), which must be
 //! loadable on the packaging machine; the others (e.g. `x86_64-windows`) are zipped as built.
 
-use fmi2::package::{BinaryTexts, PackageError, read_binary_texts_via, write_archive};
+pub use fmi_core::package::{BinaryTexts, PackageError, read_binary_texts_via, write_archive};
 use std::path::{Path, PathBuf};
 
 /// The file name extension of a shared library on an FMI 3.0 platform tuple
@@ -47,9 +47,10 @@ pub fn package_binaries(
             path.clone(),
         ));
     }
-    let doc = fmi2::xml::documentation_page(
+    let doc = fmi_core::xml::documentation_page(
         &t.model_name,
         &t.description,
+        crate::DOCUMENTATION_STANDARD,
         &t.guid,
         prose_html,
         &t.documentation_table,

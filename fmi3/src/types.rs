@@ -1,7 +1,7 @@
 //! The FMI 3.0 C types, written by hand from `fmi3PlatformTypes.h` and `fmi3FunctionTypes.h`
 //! (FMI 3.0), checked against the header's values in `tests/c_types.rs`.
 //!
-//! As in `fmi2::types`, enumerations the FMU *receives* are `#[repr(transparent)]` integers (a
+//! As in FMI 2.0's types (`fmi2::types`), enumerations the FMU *receives* are `#[repr(transparent)]` integers (a
 //! host may pass any value), and `fmi3Boolean` arrays the FMU reads are taken as bytes
 //! ([`fmi3BooleanIn`]): a C `bool` holding a value other than 0 or 1 would be undefined
 //! behaviour as a Rust `bool`.
@@ -50,21 +50,6 @@ pub enum fmi3Status {
     Fatal = 4,
 }
 
-impl From<fmi2::types::fmi2Status> for fmi3Status {
-    fn from(s: fmi2::types::fmi2Status) -> Self {
-        use fmi2::types::fmi2Status as S;
-        match s {
-            S::OK => fmi3Status::OK,
-            S::Warning => fmi3Status::Warning,
-            S::Discard => fmi3Status::Discard,
-            S::Error => fmi3Status::Error,
-            S::Fatal => fmi3Status::Fatal,
-            // The shared core never returns fmi2Pending (synchronous steps).
-            S::Pending => fmi3Status::Error,
-        }
-    }
-}
-
 /// `fmi3DependencyKind`.
 #[repr(transparent)]
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -90,8 +75,14 @@ impl fmi3IntervalQualifier {
     pub const IntervalChanged: Self = Self(2);
 }
 
-/// `fmi3LogMessageCallback` (the shared logger's FMI 3.0 sink type; NULL is legal).
-pub type fmi3LogMessageCallback = fmi2::logging::Fmi3LogMessage;
+/// `fmi3LogMessageCallback`: not variadic, no instance name, the status as a C enum (an
+/// `int`); NULL is legal (the instance then logs nothing).
+pub type fmi3LogMessageCallback = unsafe extern "C" fn(
+    instanceEnvironment: fmi3InstanceEnvironment,
+    status: core::ffi::c_int,
+    category: fmi3String,
+    message: fmi3String,
+);
 
 pub type fmi3ClockUpdateCallback =
     unsafe extern "C" fn(instanceEnvironment: fmi3InstanceEnvironment);

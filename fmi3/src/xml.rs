@@ -8,10 +8,10 @@
 //! enforced by the shared core (they are the table's).
 
 use crate::layout::{Layout, Var3, layout_of, type_name};
-use fmi2::guid::guid;
-use fmi2::model::ModelInfo;
-use fmi2::table::{self, Causality, Start, TableError, VarType, Variable};
-use fmi2::xml::fmt_f64;
+use fmi_core::guid::guid;
+use fmi_core::model::ModelInfo;
+use fmi_core::table::{self, Causality, Start, TableError, VarType, Variable};
+use fmi_core::xml::fmt_f64;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 use std::collections::BTreeSet;
@@ -39,7 +39,7 @@ pub fn model_description(
     vars: &'static [Variable],
 ) -> Result<String, TableError> {
     let layout = layout_of(vars)?;
-    fmi2::xml::check_info(info)?;
+    fmi_core::xml::check_info(info)?;
     let token = guid(info, vars);
     write_xml(info, layout, &token).map_err(|e| TableError {
         problems: vec![format!("XML writer failed: {e}")],
@@ -111,18 +111,18 @@ fn initial_dependencies(l: &Layout, e: &[Variable]) -> String {
 fn write_xml(info: &ModelInfo, l: &Layout, token: &str) -> io::Result<String> {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let root = w
-        .create_element("fmiModelDescription")
-        .with_attributes(fmi2::xml::root_attributes(
-            info,
-            "3.0",
-            ("instantiationToken", token),
-        ));
+    let root =
+        w.create_element("fmiModelDescription")
+            .with_attributes(fmi_core::xml::root_attributes(
+                info,
+                "3.0",
+                ("instantiationToken", token),
+            ));
     root.write_inner_content(|w| {
-        fmi2::xml::write_co_simulation(w, info, &CAPABILITIES)?;
-        fmi2::xml::write_unit_definitions(w, l.table)?;
-        fmi2::xml::write_log_categories(w, "fmi3")?;
-        fmi2::xml::write_default_experiment(w, info)?;
+        fmi_core::xml::write_co_simulation(w, info, &CAPABILITIES)?;
+        fmi_core::xml::write_unit_definitions(w, l.table)?;
+        fmi_core::xml::write_log_categories(w, "fmi3")?;
+        fmi_core::xml::write_default_experiment(w, info)?;
         w.create_element("ModelVariables")
             .write_inner_content(|w| {
                 for v in &l.vars {

@@ -4,12 +4,12 @@
 //! logged `fmi3Error` that changes nothing and does not crash.
 
 use core::ffi::{c_char, c_int, c_void};
-use fmi2::blocks::{block, concat};
-use fmi2::{
-    CoSimModel, InstantiationInfo, Log, ModelError, ModelInfo, StepOutcome, Variable, indexed_names,
+use fmi_core::blocks::{block, concat};
+use fmi_core::{
+    CoSimModel, InstantiationInfo, Interface, Log, MachineState, ModelError, ModelInfo, Standard,
+    StepOutcome, Variable, indexed_names,
 };
-use fmi3::ffi::{self as f, LayoutRef};
-use fmi3::layout::layout_of;
+use fmi3::ffi as f;
 use fmi3::types::*;
 use std::ffi::{CStr, CString};
 use std::sync::Mutex;
@@ -38,10 +38,13 @@ const X: [Variable; 3] = block(
 const U: [Variable; 1] = [Variable::real("u", 300).input(0.0)];
 static TABLE: [Variable; 8] = concat(&[&TIME, &K, &X, &U]);
 
+const INFO: ModelInfo = ModelInfo::new("decay", "Decay");
+
 impl CoSimModel for Decay {
-    const INFO: ModelInfo = ModelInfo::new("decay", "Decay");
-    const VARIABLES: &'static [Variable] = &TABLE;
-    fn new(_: &InstantiationInfo) -> Result<Self, ModelError> {
+    fn interface(_: &InstantiationInfo) -> Result<&'static Interface, ModelError> {
+        Ok(Interface::compiled(&INFO, &TABLE)?)
+    }
+    fn new(_: &InstantiationInfo, _: &'static Interface) -> Result<Self, ModelError> {
         Ok(Decay {
             k: [1.0; 3],
             x: [1.0; 3],
@@ -93,8 +96,25 @@ impl CoSimModel for Decay {
     }
 }
 
-fn layout() -> LayoutRef {
-    layout_of(&TABLE).ok()
+/// Another standard on the same core (its own magic word), to see that an FMI 3.0 instance
+/// is refused by functions made for another standard.
+struct Other;
+
+impl Standard for Other {
+    const NAME: &'static str = "other";
+    const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"OTHRINST");
+    const DO_STEP: &'static str = "otherDoStep";
+    const TOKEN: &'static str = "token";
+    const TRUE: &'static str = "true";
+    const FALSE: &'static str = "false";
+    const DISCARD_KEEPS_STEP_MODE: bool = false;
+    type InstanceData = ();
+    fn state_name(s: MachineState) -> &'static str {
+        s.name()
+    }
+    fn instance_data(_: &'static Interface) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 static LOG: Mutex<Vec<(usize, i32, String)>> = Mutex::new(Vec::new());
@@ -123,14 +143,13 @@ fn take_log(env: usize) -> String {
 }
 
 fn token() -> CString {
-    CString::new(fmi2::guid::<Decay>()).unwrap()
+    CString::new(fmi_core::interface::<Decay>().unwrap().guid()).unwrap()
 }
 
 fn instantiate(env: usize, token: &CStr, logged: bool) -> fmi3Instance {
     let name = c"decay";
     unsafe {
         f::instantiate_co_simulation::<Decay>(
-            layout(),
             name.as_ptr(),
             token.as_ptr(),
             c"/nowhere/".as_ptr(),
@@ -162,9 +181,7 @@ fn in_step_mode(env: usize, logged: bool) -> fmi3Instance {
 
 fn get(c: fmi3Instance, vrs: &[u32], n: usize) -> (fmi3Status, Vec<f64>) {
     let mut out = vec![-7.0; n + 2];
-    let s = unsafe {
-        f::get_float64::<Decay>(c, layout(), vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), n)
-    };
+    let s = unsafe { f::get_float64::<Decay>(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), n) };
     (s, out)
 }
 
@@ -184,7 +201,7 @@ fn a_wrong_n_values_is_a_logged_error_that_reads_and_writes_nothing() {
     // A setter with a wrong count changes nothing, even in a state where k is settable.
     let c2 = instantiate(11, &token(), true);
     let v = [5.0; 4];
-    let s = unsafe { f::set_float64::<Decay>(c2, layout(), [100u32].as_ptr(), 1, v.as_ptr(), 4) };
+    let s = unsafe { f::set_float64::<Decay>(c2, [100u32].as_ptr(), 1, v.as_ptr(), 4) };
     assert_eq!(s, fmi3Status::Error);
     assert!(take_log(11).contains("nValues = 4"));
     unsafe {
@@ -214,7 +231,7 @@ fn an_element_reference_is_not_an_fmi3_variable() {
 fn a_fixed_parameter_array_is_refused_in_step_mode_and_unchanged() {
     let c = in_step_mode(3, true);
     let v = [0.5; 3];
-    let s = unsafe { f::set_float64::<Decay>(c, layout(), [100u32].as_ptr(), 1, v.as_ptr(), 3) };
+    let s = unsafe { f::set_float64::<Decay>(c, [100u32].as_ptr(), 1, v.as_ptr(), 3) };
     assert_eq!(s, fmi3Status::Error);
     let log = take_log(3);
     assert!(
@@ -237,7 +254,7 @@ fn a_parameter_array_is_set_in_initialization_mode() {
         );
         let v = [0.0, 1.0, 2.0];
         assert_eq!(
-            f::set_float64::<Decay>(c, layout(), [100u32].as_ptr(), 1, v.as_ptr(), 3),
+            f::set_float64::<Decay>(c, [100u32].as_ptr(), 1, v.as_ptr(), 3),
             fmi3Status::OK
         );
         assert_eq!(f::exit_initialization_mode::<Decay>(c), fmi3Status::OK);
@@ -292,7 +309,6 @@ fn unsupported_functions_and_types_are_logged_errors() {
         );
         let s = f::no_variables_of_type::<Decay>(
             c,
-            layout(),
             "fmi3GetFloat32",
             "Float32",
             false,
@@ -310,7 +326,6 @@ fn unsupported_functions_and_types_are_logged_errors() {
         ] {
             let s = f::no_variables_of_type::<Decay>(
                 c,
-                layout(),
                 "fmi3SetInt8",
                 "Int8",
                 true,
@@ -324,10 +339,11 @@ fn unsupported_functions_and_types_are_logged_errors() {
             take_log(7)
                 .contains("fmi3SetInt8: nValues = 3, but the 0 value references hold 0 values")
         );
-        // An FMI 3.0 instance is not an FMI 2.0 one: the fmi2 functions refuse it, unlogged.
+        // An FMI 3.0 instance is not another standard's: that one's functions refuse it,
+        // unlogged (the FMU crates check the same against the FMI 2.0 functions).
         assert_eq!(
-            fmi2::ffi::terminate::<Decay>(c),
-            fmi2::types::fmi2Status::Error
+            fmi_core::frame::terminate::<Decay, Other>(c, "otherTerminate"),
+            fmi_core::Status::Error
         );
         f::free_instance::<Decay>(c);
     }
@@ -374,7 +390,7 @@ fn one_refused_element_refuses_the_whole_call_and_is_named() {
         );
     }
     let set = |vrs: &[u32], v: &[f64]| unsafe {
-        f::set_float64::<Decay>(c, layout(), vrs.as_ptr(), vrs.len(), v.as_ptr(), v.len())
+        f::set_float64::<Decay>(c, vrs.as_ptr(), vrs.len(), v.as_ptr(), v.len())
     };
     // The last element below its minimum, or not finite; an output array after a valid one.
     for (vrs, v, why) in [
@@ -407,9 +423,8 @@ fn one_refused_element_refuses_the_whole_call_and_is_named() {
 #[test]
 fn a_discarded_step_stays_in_step_mode_and_a_retry_succeeds() {
     let c = in_step_mode(13, true);
-    let set_u = |u: f64| unsafe {
-        f::set_float64::<Decay>(c, layout(), [300u32].as_ptr(), 1, [u].as_ptr(), 1)
-    };
+    let set_u =
+        |u: f64| unsafe { f::set_float64::<Decay>(c, [300u32].as_ptr(), 1, [u].as_ptr(), 1) };
     let step = |h: f64| {
         let (mut e, mut t, mut r, mut last) = (true, true, true, -1.0);
         let s = unsafe { f::do_step::<Decay>(c, 0.0, h, 1, &mut e, &mut t, &mut r, &mut last) };

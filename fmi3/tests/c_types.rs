@@ -31,9 +31,9 @@ fn enum_values_match_the_header() {
 
 #[test]
 fn the_core_status_maps_to_the_same_fmi3_value() {
-    use fmi2::types::fmi2Status as S;
+    use fmi_core::Status as S;
     for s in [S::OK, S::Warning, S::Discard, S::Error, S::Fatal] {
-        assert_eq!(fmi3Status::from(s) as i32, s as i32);
+        assert_eq!(fmi3::ffi::status(s) as i32, s as i32);
     }
 }
 

@@ -27,9 +27,9 @@ pub mod table;
 
 use std::path::PathBuf;
 
-use fmi2::state::{Reader, Writer};
-use fmi2::store::Store;
-use fmi2::{CoSimModel, InstantiationInfo, Log, ModelError, ModelInfo, StepOutcome, Variable};
+use fmi_core::state::{Reader, Writer};
+use fmi_core::store::Store;
+use fmi_core::{CoSimModel, InstantiationInfo, Interface, Log, ModelError, ModelInfo, StepOutcome};
 use ftc::command_filter::CommandFilter;
 use ftc::{
     Controller, ControllerConfig, ControllerError, ControllerInputs, ControllerKind,
@@ -153,7 +153,7 @@ impl ControllerFmu {
     fn load_gains(&self, log: &mut Log) -> Result<(Gains, GainsSource), ModelError> {
         if !self.gains_file.is_empty() {
             let source = GainsSource::File(self.gains_file.clone());
-            let path = fmi2::uri::path_or_file_uri(&self.gains_file)
+            let path = fmi_core::uri::path_or_file_uri(&self.gains_file)
                 .ok_or_else(|| ModelError::invalid(format!("{source}: not a local file: URI")))?;
             let gains = ftc::gains::read_file(&path)
                 .and_then(|text| parsed_gains::parse(&text).map_err(|e| e.in_file(&path)))
@@ -219,20 +219,23 @@ fn output_block(o: &ControllerOutputs, group: u32) -> Option<&[f64]> {
     }
 }
 
-impl CoSimModel for ControllerFmu {
-    const INFO: ModelInfo = ModelInfo::new("octorotor_ftc", "OctorotorFtc")
-        .description(
-            "Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation \
+/// The model information of the modelDescription.xml (both standards).
+pub const INFO: ModelInfo = ModelInfo::new("octorotor_ftc", "OctorotorFtc")
+    .description(
+        "Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation \
              observer, linear feedback, fault compensation, adaptive integral sliding mode and \
              control allocation; also FTC-I, FTC-II and a nominal controller",
-        )
-        .author("octoftc")
-        .version(env!("CARGO_PKG_VERSION"))
-        .default_experiment(0.0, 25.0, 0.001);
+    )
+    .author("octoftc")
+    .version(env!("CARGO_PKG_VERSION"))
+    .default_experiment(0.0, 25.0, 0.001);
 
-    const VARIABLES: &'static [Variable] = &table::VARIABLES;
+impl CoSimModel for ControllerFmu {
+    fn interface(_: &InstantiationInfo) -> Result<&'static Interface, ModelError> {
+        Ok(Interface::compiled(&INFO, &table::VARIABLES)?)
+    }
 
-    fn new(info: &InstantiationInfo) -> Result<Self, ModelError> {
+    fn new(info: &InstantiationInfo, _: &'static Interface) -> Result<Self, ModelError> {
         Ok(ControllerFmu {
             store: Store::new(&table::VARIABLES),
             gains_file: String::new(),
@@ -276,7 +279,7 @@ impl CoSimModel for ControllerFmu {
         };
         let outputs = c.outputs();
         // Anything but an output (an input, a parameter or the time): the layer reads value by value.
-        Ok(fmi2::blocks::read_blocks(vrs, out, 100, |group| {
+        Ok(fmi_core::blocks::read_blocks(vrs, out, 100, |group| {
             output_block(outputs, group)
         }))
     }
@@ -286,7 +289,7 @@ impl CoSimModel for ControllerFmu {
             return Ok(false);
         };
         let outputs = c.outputs();
-        Ok(fmi2::blocks::read_run(first_vr, out, 100, |group| {
+        Ok(fmi_core::blocks::read_run(first_vr, out, 100, |group| {
             output_block(outputs, group)
         }))
     }

@@ -4,8 +4,8 @@
 //! controller needs carry the plant FMU's names; the tunables carry the names that
 //! `ftc::Tunables::validate` reports, so an error message names the FMU variable.
 
-use fmi2::blocks::{block, concat, total_len, vr_range, with_units};
-use fmi2::{Variable, indexed_names};
+use fmi_core::blocks::{block, concat, total_len, vr_range, with_units};
+use fmi_core::{Variable, indexed_names};
 
 /// Value references: the first element of each group.
 pub mod vr {

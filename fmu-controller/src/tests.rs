@@ -3,8 +3,8 @@
 //! loop, validation and gains loading, FMUstate, and no allocation in the step path.
 
 use super::*;
-use fmi2::Experiment;
-use fmi2::table::{Causality, VarType};
+use fmi_core::Experiment;
+use fmi_core::table::{Causality, VarType, Variable};
 use octorotor::dynamics::State;
 use octorotor::{FaultConfig, Plant};
 use sim::fmu_names::{self, ParameterValue};
@@ -32,7 +32,7 @@ fn variable(name: &str) -> &'static Variable {
 }
 
 fn fresh() -> ControllerFmu {
-    ControllerFmu::new(&info(None)).unwrap()
+    ControllerFmu::new(&info(None), interface()).unwrap()
 }
 
 fn enter(fmu: &mut ControllerFmu) {
@@ -68,7 +68,7 @@ fn assert_bits_equal(a: &[f64], b: &[f64], what: &str) {
 
 fn init_error(fmu: &mut ControllerFmu) -> String {
     let err = fmu.exit_initialization(&mut Log::silent()).unwrap_err();
-    assert_eq!(err.kind, fmi2::ErrorKind::Invalid, "{err}");
+    assert_eq!(err.kind, fmi_core::ErrorKind::Invalid, "{err}");
     assert!(fmu.controller.is_none(), "nothing was initialised: {err}");
     err.message.into_owned()
 }
@@ -115,11 +115,11 @@ fn the_plant_parameters_it_takes_carry_the_plant_fmus_names_and_types() {
         match value {
             ParameterValue::Real(x) => {
                 assert_eq!(v.ty, VarType::Real, "{name}");
-                assert_eq!(v.start, Some(fmi2::Start::Real(x)), "{name}");
+                assert_eq!(v.start, Some(fmi_core::Start::Real(x)), "{name}");
             }
             ParameterValue::Integer(i) => {
                 assert_eq!(v.ty, VarType::Integer, "{name}");
-                assert_eq!(v.start, Some(fmi2::Start::Integer(i)), "{name}");
+                assert_eq!(v.start, Some(fmi_core::Start::Integer(i)), "{name}");
             }
         }
     }
@@ -286,11 +286,11 @@ fn a_gains_file_is_read_from_gains_file_or_the_resources_and_its_errors_name_it(
     let resources = dir.path().join("resources");
     std::fs::create_dir(&resources).unwrap();
     std::fs::copy(&broken, resources.join(RESOURCE_GAINS)).unwrap();
-    let mut fmu = ControllerFmu::new(&info(Some(resources.clone()))).unwrap();
+    let mut fmu = ControllerFmu::new(&info(Some(resources.clone())), interface()).unwrap();
     let message = init_error(&mut fmu);
     assert!(message.contains("bundled gains file"), "{message}");
     // An unreadable resources directory falls back to the compiled-in gains.
-    let mut fmu = ControllerFmu::new(&info(Some(dir.path().join("nowhere")))).unwrap();
+    let mut fmu = ControllerFmu::new(&info(Some(dir.path().join("nowhere"))), interface()).unwrap();
     fmu.exit_initialization(&mut Log::silent()).unwrap();
 }
 
@@ -471,10 +471,15 @@ fn the_bulk_read_gives_what_reading_each_value_gives() {
 fn whole_arrays_read_and_write_what_each_value_gives() {
     let mut fmu = initialised(ControllerKind::Proposed);
     fmu.do_step(0.0, 1e-3, &mut Log::silent()).unwrap();
-    let runs = fmi2::conformance::check_real_runs(&mut fmu).unwrap();
+    let runs = fmi_core::conformance::check_real_runs(&mut fmu).unwrap();
     // Omega_cmd, u, fa_hat, fs_hat, x_hat, delta, att_cmd, x_ref read whole; y and ref written.
     assert_eq!((runs.read_whole, runs.written_whole), (8, 2));
     // Before initialization the layer reads the outputs value by value.
-    let before = fmi2::conformance::check_real_runs(&mut fresh()).unwrap();
+    let before = fmi_core::conformance::check_real_runs(&mut fresh()).unwrap();
     assert_eq!((before.read_whole, before.written_whole), (0, 2));
+}
+
+/// The FMU's interface (what the layer hands `new`).
+fn interface() -> &'static fmi_core::Interface {
+    fmi_core::interface::<ControllerFmu>().unwrap()
 }

@@ -22,11 +22,11 @@
 
 pub mod table;
 
-use fmi2::state::{Reader, Writer};
-use fmi2::store::Store;
-use fmi2::{
-    Causality, CoSimModel, Experiment, InstantiationInfo, Log, ModelError, ModelInfo, StepOutcome,
-    Variable,
+use fmi_core::state::{Reader, Writer};
+use fmi_core::store::Store;
+use fmi_core::{
+    Causality, CoSimModel, Experiment, InstantiationInfo, Interface, Log, ModelError, ModelInfo,
+    StepOutcome,
 };
 use octorotor::dynamics::State;
 use octorotor::geometry::PerRotor;
@@ -181,19 +181,22 @@ fn output_block(o: &PlantOutputs, group: u32) -> Option<&[f64]> {
     }
 }
 
-impl CoSimModel for PlantFmu {
-    const INFO: ModelInfo = ModelInfo::new("octorotor_plant", "OctorotorPlant")
-        .description(
-            "Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts \
+/// The model information of the modelDescription.xml (both standards).
+pub const INFO: ModelInfo = ModelInfo::new("octorotor_plant", "OctorotorPlant")
+    .description(
+        "Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts \
              (SPEC §2): rotor speeds in, measurements and the true signals out",
-        )
-        .author("octoftc")
-        .version(env!("CARGO_PKG_VERSION"))
-        .default_experiment(0.0, 25.0, 0.001);
+    )
+    .author("octoftc")
+    .version(env!("CARGO_PKG_VERSION"))
+    .default_experiment(0.0, 25.0, 0.001);
 
-    const VARIABLES: &'static [Variable] = &table::VARIABLES;
+impl CoSimModel for PlantFmu {
+    fn interface(_: &InstantiationInfo) -> Result<&'static Interface, ModelError> {
+        Ok(Interface::compiled(&INFO, &table::VARIABLES)?)
+    }
 
-    fn new(_info: &InstantiationInfo) -> Result<Self, ModelError> {
+    fn new(_info: &InstantiationInfo, _: &'static Interface) -> Result<Self, ModelError> {
         let params = PlantParams::default();
         let placeholder = Plant::new(params, FaultConfig::default(), State::zeros(), 0.0)
             .map_err(|e| ModelError::fatal(format!("default plant: {e}")))?
@@ -230,7 +233,7 @@ impl CoSimModel for PlantFmu {
             return Ok(false);
         }
         // Anything but an output (a parameter or the time): the layer reads value by value.
-        Ok(fmi2::blocks::read_blocks(vrs, out, 100, |group| {
+        Ok(fmi_core::blocks::read_blocks(vrs, out, 100, |group| {
             output_block(&self.outputs, group)
         }))
     }
@@ -239,7 +242,7 @@ impl CoSimModel for PlantFmu {
         if self.plant.is_none() {
             return Ok(false);
         }
-        Ok(fmi2::blocks::read_run(first_vr, out, 100, |group| {
+        Ok(fmi_core::blocks::read_run(first_vr, out, 100, |group| {
             output_block(&self.outputs, group)
         }))
     }

@@ -4,8 +4,8 @@
 //! value reference says which signal it is, and a vector's elements are consecutive. Names are
 //! the parameter names of SPEC §2 and of `octorotor::FaultConfig` (1-based).
 
-use fmi2::blocks::{block, concat, total_len, with_units};
-use fmi2::{Variable, indexed_names};
+use fmi_core::blocks::{block, concat, total_len, with_units};
+use fmi_core::{Variable, indexed_names};
 
 /// Value references: the first element of each group.
 pub mod vr {

@@ -3,7 +3,7 @@
 //! the native loop, FMUstate, and no allocation in the step path.
 
 use super::*;
-use fmi2::table::{Causality, VarType};
+use fmi_core::table::{Causality, VarType, Variable};
 use ftc::reference::paper_reference;
 use ftc::{Controller, ControllerConfig, ControllerInputs, ControllerKind, Gains, Tunables};
 use sim::fmu_names::{self, ParameterValue};
@@ -39,7 +39,7 @@ fn set(fmu: &mut PlantFmu, name: &str, value: ParameterValue) {
 }
 
 fn initialised(parameters: &[(String, ParameterValue)]) -> PlantFmu {
-    let mut fmu = PlantFmu::new(&info()).unwrap();
+    let mut fmu = PlantFmu::new(&info(), interface()).unwrap();
     for (name, value) in parameters {
         set(&mut fmu, name, *value);
     }
@@ -81,7 +81,7 @@ fn model_description_matches_the_committed_file() {
 
 #[test]
 fn table_start_values_are_the_library_defaults() {
-    let fmu = PlantFmu::new(&info()).unwrap();
+    let fmu = PlantFmu::new(&info(), interface()).unwrap();
     assert_eq!(fmu.params().unwrap(), PlantParams::default());
     assert_eq!(fmu.faults().unwrap(), FaultConfig::default());
     assert_eq!(fmu.x0(), State::zeros());
@@ -140,14 +140,14 @@ fn bad_parameters_are_refused_at_initialization_by_name() {
         ("gust_tau", 0.0, "`gust_tau`"),
         ("x0[5]", f64::INFINITY, "`x0[5]`"),
     ] {
-        let mut fmu = PlantFmu::new(&info()).unwrap();
+        let mut fmu = PlantFmu::new(&info(), interface()).unwrap();
         set(&mut fmu, name, ParameterValue::Real(value));
         let err = fmu.exit_initialization(&mut Log::silent()).unwrap_err();
-        assert_eq!(err.kind, fmi2::ErrorKind::Invalid, "{name}");
+        assert_eq!(err.kind, fmi_core::ErrorKind::Invalid, "{name}");
         assert!(err.message.contains(expected), "{name}: {err}");
         assert!(fmu.plant.is_none(), "{name}: nothing was initialised");
     }
-    let mut fmu = PlantFmu::new(&info()).unwrap();
+    let mut fmu = PlantFmu::new(&info(), interface()).unwrap();
     set(&mut fmu, "geometry", ParameterValue::Integer(3)); // 0–2 are geometries
     let err = fmu.exit_initialization(&mut Log::silent()).unwrap_err();
     assert!(err.message.contains("`geometry`"), "{err}");
@@ -225,7 +225,7 @@ fn a_restored_state_continues_bit_identically_and_a_corrupt_one_changes_nothing(
         plant_outputs(fmu)
     };
     let first = run(&mut fmu);
-    let mut other = PlantFmu::new(&info()).unwrap();
+    let mut other = PlantFmu::new(&info(), interface()).unwrap();
     other.restore_state(&saved).unwrap();
     assert_bits_equal(&run(&mut other), &first, "restored in a new instance");
     let before = plant_outputs(&fmu);
@@ -327,7 +327,12 @@ fn do_step_get_real_and_set_real_do_not_allocate() {
 fn the_fast_finite_check_sees_a_non_finite_value_in_every_output() {
     let fmu = initialised(&Scenario::Actuator.plant_parameters());
     assert_eq!(fmu.outputs_finite(), Some(true));
-    assert_eq!(PlantFmu::new(&info()).unwrap().outputs_finite(), None);
+    assert_eq!(
+        PlantFmu::new(&info(), interface())
+            .unwrap()
+            .outputs_finite(),
+        None
+    );
     let mut values = Vec::new();
     fmu_names::plant_output_values(&fmu.outputs, &mut values);
     assert_eq!(values.len(), 49);
@@ -360,7 +365,7 @@ fn the_bulk_read_gives_what_reading_each_value_gives() {
     let mixed = [outputs[0], variable("m").vr];
     assert!(!fmu.get_reals(&mixed, &mut [0.0; 2]).unwrap());
     assert!(
-        !PlantFmu::new(&info())
+        !PlantFmu::new(&info(), interface())
             .unwrap()
             .get_reals(&outputs, &mut bulk)
             .unwrap()
@@ -371,11 +376,18 @@ fn the_bulk_read_gives_what_reading_each_value_gives() {
 fn whole_arrays_read_and_write_what_each_value_gives() {
     let mut fmu = initialised(&Scenario::ActuatorSensor.plant_parameters());
     fmu.do_step(0.0, 1e-3, &mut Log::silent()).unwrap();
-    let runs = fmi2::conformance::check_real_runs(&mut fmu).unwrap();
+    let runs = fmi_core::conformance::check_real_runs(&mut fmu).unwrap();
     // y, x_true, fa_true, fs_true, Omega_actual read whole; Omega and the 13 parameter arrays
     // (x0, loe, …, gust_std) written whole.
     assert_eq!((runs.read_whole, runs.written_whole), (5, 14));
     // Before initialization the layer reads the outputs value by value.
-    let before = fmi2::conformance::check_real_runs(&mut PlantFmu::new(&info()).unwrap()).unwrap();
+    let before =
+        fmi_core::conformance::check_real_runs(&mut PlantFmu::new(&info(), interface()).unwrap())
+            .unwrap();
     assert_eq!((before.read_whole, before.written_whole), (0, 14));
+}
+
+/// The FMU's interface (what the layer hands `new`).
+fn interface() -> &'static fmi_core::Interface {
+    fmi_core::interface::<PlantFmu>().unwrap()
 }

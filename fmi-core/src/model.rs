@@ -1,8 +1,9 @@
 //! The model side of the layer: the [`CoSimModel`] trait an FMU crate implements, its error
-//! type and the values the layer hands it.
+//! type and the values the layer hands it. Nothing here is of one FMI version: the `fmi2` and
+//! `fmi3` crates export the same model through their standard's C API.
 
+use crate::interface::Interface;
 use crate::logging::Log;
-use crate::table::Variable;
 use std::borrow::Cow;
 use std::fmt;
 use std::path::PathBuf;
@@ -11,20 +12,21 @@ use std::path::PathBuf;
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum ErrorKind {
     /// The request was invalid (a value out of the model's domain, a bad resource file):
-    /// `fmi2Error` is returned and the instance is left exactly as it was, in the same state.
+    /// `fmi2Error` / `fmi3Error` is returned and the instance is left exactly as it was, in the same state.
     /// The model must not have changed itself when it returns this kind.
     Invalid,
-    /// The model failed and its state may be inconsistent: `fmi2Error`, the instance enters the
-    /// FMI *error* state (only `fmi2Reset`, `fmi2SetFMUstate`, `fmi2FreeInstance` and debugging
-    /// getters are then allowed).
+    /// The model failed and its state may be inconsistent: an error status, the instance enters
+    /// the FMI *error* state (only Reset, SetFMUstate, FreeInstance and debugging getters are
+    /// then allowed).
     Failed,
-    /// Irrecoverable: `fmi2Fatal`, the instance enters the *fatal* state.
+    /// Irrecoverable: a fatal status, the instance enters the *fatal* state.
     Fatal,
     /// From [`CoSimModel::do_step`]: the step cannot be computed (the model's state would become
     /// non-finite), and nothing of it was: the model must be exactly as before the call.
-    /// `fmi2Discard`, the instance enters *stepFailed* at the step's start time (FMI 2.0
-    /// §4.2.2: the master may restore an FMUstate, reset or terminate). Elsewhere it is returned
-    /// as `fmi2Discard` with the instance unchanged.
+    /// A discard status at the step's start time: FMI 2.0 moves the instance to *stepFailed*
+    /// (§4.2.2: the master may restore an FMUstate, reset or terminate), FMI 3.0 keeps it in
+    /// Step Mode ([`crate::Standard::DISCARD_KEEPS_STEP_MODE`]). Elsewhere it is returned as a
+    /// discard with the instance unchanged.
     Discard,
 }
 
@@ -76,13 +78,21 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
+/// An invalid table is an invalid request (what [`CoSimModel::interface`] answers for it).
+impl From<crate::table::TableError> for ModelError {
+    fn from(e: crate::table::TableError) -> Self {
+        ModelError::invalid(e.to_string())
+    }
+}
+
 /// Result of [`CoSimModel::do_step`].
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub enum StepOutcome {
     /// The whole step `[t, t + h]` was computed.
     Complete,
-    /// Only `[t, reached]` was computed (`fmi2Discard`). With `terminate = true` the model asks
-    /// the master to end the simulation (`fmi2GetBooleanStatus(fmi2Terminated)` → true).
+    /// Only `[t, reached]` was computed (a discard). With `terminate = true` the model asks
+    /// the master to end the simulation (FMI 2.0 `fmi2GetBooleanStatus(fmi2Terminated)`, FMI 3.0
+    /// `terminateSimulation` of `fmi3DoStep`).
     Discard { reached: f64, terminate: bool },
 }
 
@@ -119,7 +129,7 @@ impl ModelInfo {
             description: "",
             author: "",
             version: "",
-            generation_tool: concat!("fmi2 (octoftc) ", env!("CARGO_PKG_VERSION")),
+            generation_tool: concat!("octoftc fmi-core ", env!("CARGO_PKG_VERSION")),
             default_experiment: DefaultExperiment {
                 start_time: 0.0,
                 stop_time: 1.0,
@@ -160,18 +170,33 @@ impl ModelInfo {
     }
 }
 
-/// What `fmi2Instantiate` was given, decoded.
+/// What `fmi2Instantiate` / `fmi3InstantiateCoSimulation` was given, decoded.
 #[derive(Clone, Debug)]
 pub struct InstantiationInfo {
     pub instance_name: String,
-    /// `fmuResourceLocation` as given (a URI), if any.
+    /// The resource location as given (FMI 2.0: a URI; FMI 3.0: a native path), if any.
     pub resource_location: Option<String>,
-    /// The resources directory, when the location is a `file:` URI (percent-decoded).
+    /// The resources directory, when known (FMI 2.0: a `file:` URI, percent-decoded).
     pub resource_dir: Option<PathBuf>,
     pub visible: bool,
 }
 
-/// The `fmi2SetupExperiment` values, passed to [`CoSimModel::enter_initialization`].
+impl InstantiationInfo {
+    /// What a build-time tool asks for: no instance, no resources (the texts a packager reads
+    /// out of a binary, `model_description` in a unit test). A model whose interface is built
+    /// from its resources answers an error here.
+    pub fn build_time() -> Self {
+        InstantiationInfo {
+            instance_name: String::new(),
+            resource_location: None,
+            resource_dir: None,
+            visible: false,
+        }
+    }
+}
+
+/// The experiment (FMI 2.0 `fmi2SetupExperiment`, FMI 3.0 the arguments of
+/// `fmi3EnterInitializationMode`), passed to [`CoSimModel::enter_initialization`].
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Experiment {
     pub start_time: f64,
@@ -179,27 +204,33 @@ pub struct Experiment {
     pub tolerance: Option<f64>,
 }
 
-/// A Co-Simulation model. Implement this, then `fmi2::export_fmi2!(MyModel);`.
+/// A Co-Simulation model. Implement this, then `fmi2::export_fmi2!(MyModel);` and/or
+/// `fmi3::export_fmi3!(MyModel);`.
 ///
-/// The layer guarantees, before calling any method: the value reference exists in
-/// [`CoSimModel::VARIABLES`] with the matching type; a setter is only called for a variable
+/// The layer guarantees, before calling any method: the value reference exists in the
+/// instance's [`Interface`] with the matching type; a setter is only called for a variable
 /// that FMI allows to be set in the current state; Real values are finite and inside
 /// `[min, max]`; `do_step` is only called with a finite `h > 0` at the instance's own time. It
 /// also handles the independent variable (`time`) itself: getters are never called for it.
 ///
-/// Methods run inside `catch_unwind`: a panic becomes `fmi2Fatal`, never an abort. Keep
+/// Methods run inside `catch_unwind`: a panic becomes a fatal status, never an abort. Keep
 /// `get_real`, `set_real` and `do_step` allocation-free (the layer adds no allocation there).
 pub trait CoSimModel: Sized + Send + 'static {
-    const INFO: ModelInfo;
-    /// The variable table, sorted by value reference.
-    const VARIABLES: &'static [Variable];
+    /// The interface of an instantiation: its [`ModelInfo`] and variable table. A model with a
+    /// table compiled into the binary answers [`Interface::compiled`] whatever `info` says; a
+    /// generic model builds its table from the instantiation's resources (a system file) with
+    /// [`Interface::intern`], so one binary serves any interface — the layer checks the GUID /
+    /// instantiation token against the interface returned here. Called once per
+    /// instantiation and by the build-time texts (with [`InstantiationInfo::build_time`]),
+    /// never in a step.
+    fn interface(info: &InstantiationInfo) -> Result<&'static Interface, ModelError>;
 
-    /// Create an instance with every variable at its start value.
-    fn new(info: &InstantiationInfo) -> Result<Self, ModelError>;
+    /// Create an instance with every variable of `interface` at its start value.
+    fn new(info: &InstantiationInfo, interface: &'static Interface) -> Result<Self, ModelError>;
 
     fn get_real(&self, vr: u32) -> Result<f64, ModelError>;
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError>;
-    /// `fmi2GetReal` of many values at once, when the model can answer them all faster than
+    /// A getter of many Reals at once (`fmi2GetReal`), when the model can answer them all faster than
     /// one [`get_real`](Self::get_real) call each (its outputs, read by a master every step).
     /// The layer calls it before it checks the value references (the per-step case pays no
     /// lookups), so answer `Ok(true)` only when every `vrs[i]` is a Real variable of the table
@@ -225,7 +256,7 @@ pub trait CoSimModel: Sized + Send + 'static {
     fn set_real_run(&mut self, _first_vr: u32, _values: &[f64]) -> Result<bool, ModelError> {
         Ok(false)
     }
-    /// Check a value before any variable of an `fmi2SetReal` call is written (the layer calls
+    /// Check a value before any variable of a setter call is written (the layer calls
     /// this for every element first, so a rejected array leaves the model untouched).
     fn validate_real(&self, _vr: u32, _value: f64) -> Result<(), ModelError> {
         Ok(())
@@ -258,7 +289,7 @@ pub trait CoSimModel: Sized + Send + 'static {
         Ok(())
     }
 
-    /// `fmi2EnterInitializationMode`.
+    /// EnterInitializationMode.
     fn enter_initialization(
         &mut self,
         _exp: &Experiment,
@@ -266,7 +297,7 @@ pub trait CoSimModel: Sized + Send + 'static {
     ) -> Result<(), ModelError> {
         Ok(())
     }
-    /// `fmi2ExitInitializationMode`: compute calculated parameters and initial outputs.
+    /// ExitInitializationMode: compute calculated parameters and initial outputs.
     fn exit_initialization(&mut self, _log: &mut Log) -> Result<(), ModelError> {
         Ok(())
     }
@@ -279,13 +310,17 @@ pub trait CoSimModel: Sized + Send + 'static {
     fn outputs_finite(&self) -> Option<bool> {
         None
     }
-    /// `fmi2Terminate`.
+    /// Terminate.
     fn terminate(&mut self, _log: &mut Log) -> Result<(), ModelError> {
         Ok(())
     }
-    /// `fmi2Reset`: back to the state right after `new` (default: construct anew).
-    fn reset(&mut self, info: &InstantiationInfo) -> Result<(), ModelError> {
-        *self = Self::new(info)?;
+    /// Reset: back to the state right after `new` (default: construct anew).
+    fn reset(
+        &mut self,
+        info: &InstantiationInfo,
+        interface: &'static Interface,
+    ) -> Result<(), ModelError> {
+        *self = Self::new(info, interface)?;
         Ok(())
     }
 

@@ -1,8 +1,10 @@
 //! The FMUstate byte format (version 1) and little-endian helpers for model payloads.
 //!
-//! One format serves both `fmi2GetFMUstate` (the in-memory state *is* its serialized form)
-//! and `fmi2SerializeFMUstate`, so a state saved in one process restores in another, and
-//! there is a single parser to get right. All integers and floats are little-endian.
+//! One format serves both GetFMUstate (the in-memory state *is* its serialized form) and
+//! SerializeFMUstate, in FMI 2.0 and FMI 3.0 alike, so a state saved in one process (or
+//! through one standard) restores in another, and there is a single parser to get right. All
+//! integers and floats are little-endian. The magic word names the standard the format was
+//! made for first; it is the same for both.
 //!
 //! | offset | size | field |
 //! |---|---|---|

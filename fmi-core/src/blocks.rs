@@ -4,11 +4,11 @@
 //! An FMU with vector-valued signals (`y[1]`…`y[12]`, `Omega[1]`…`Omega[8]`) would otherwise
 //! spell out every element. These helpers make an indexed block from a template variable and
 //! concatenate blocks into one table, all at compile time, so the table stays a `const` (what
-//! [`crate::CoSimModel::VARIABLES`] requires) and a length mistake is a compile error.
+//! [`crate::Interface::compiled`] takes) and a length mistake is a compile error.
 //!
 //! ```
-//! use fmi2::blocks::{block, concat};
-//! use fmi2::{indexed_names, Variable};
+//! use fmi_core::blocks::{block, concat};
+//! use fmi_core::{indexed_names, Variable};
 //! const Y: [Variable; 3] = block(
 //!     Variable::real("", 0).output().unit("m").depends_on(&[]),
 //!     100,
@@ -19,7 +19,7 @@
 //! const TABLE: [Variable; 4] = concat(&[&TIME, &Y]);
 //! assert_eq!(TABLE[2].name, "y[2]");
 //! assert_eq!(TABLE[2].vr, 101);
-//! fmi2::table::validate(&TABLE).unwrap();
+//! fmi_core::table::validate(&TABLE).unwrap();
 //! ```
 
 use crate::table::Variable;

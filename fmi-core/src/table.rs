@@ -1,16 +1,20 @@
 //! The variable table: the single source of truth for the FMU's interface.
 //!
-//! A model declares `const VARIABLES: &'static [Variable]` with the `const fn` builders below.
-//! The same table drives the value-reference checks at run time, the settable-in-which-state
-//! rules, the GUID, the FMUstate header, `modelDescription.xml` and `documentation/index.html`.
-//! [`validate`] checks it against the rules of FMI 2.0 §2.2.7 (causality × variability ×
-//! initial, start values, dependencies, names, units); an invalid table is refused at
-//! `fmi2Instantiate` and fails the test that [`crate::export_fmi2!`] adds to every FMU crate.
+//! A model builds its table with the `const fn` builders below — as a `const` (with
+//! [`crate::blocks`]) or at run time (names from a file, made `'static` with
+//! [`crate::intern_str`]) — and hands it over as an [`crate::Interface`]. The same table
+//! drives the value-reference checks at run time, the settable-in-which-state rules, the GUID,
+//! the FMUstate header, `modelDescription.xml` (both standards: FMI 3.0 declares each block an
+//! array) and `documentation/index.html`. [`validate`] checks it against the rules of FMI 2.0
+//! §2.2.7 (causality × variability × initial, start values, dependencies, names, units), which
+//! FMI 3.0 keeps for a Co-Simulation FMU without structural parameters; an invalid table is
+//! refused at instantiation and fails the test the export macros add to every FMU crate.
 
 use crate::units;
 use core::fmt;
 
-/// Base type of a variable (FMI 2.0 has no Enumeration support here: see `docs/fmi.md`).
+/// Base type of a variable, in FMI 2.0's names (FMI 3.0: Float64, Int32, Boolean, String).
+/// No Enumeration support here: see `docs/fmi.md`.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum VarType {
     Real,
@@ -103,7 +107,7 @@ impl Initial {
 /// One scalar variable. Build it with the `const fn` constructors and builder methods:
 ///
 /// ```
-/// use fmi2::table::{Variable, Variability};
+/// use fmi_core::table::{Variable, Variability};
 /// const VARS: &[Variable] = &[
 ///     Variable::real("time", 0).independent(),
 ///     Variable::real("m", 1).parameter(1.0).unit("kg").min(1e-6).describe("mass"),
@@ -111,7 +115,7 @@ impl Initial {
 ///     Variable::real("x", 3).output().unit("m").depends_on(&[]),
 ///     Variable::integer("n", 4).parameter(4.0).variability(Variability::Fixed),
 /// ];
-/// fmi2::table::validate(VARS).unwrap();
+/// fmi_core::table::validate(VARS).unwrap();
 /// ```
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Variable {
@@ -385,11 +389,7 @@ pub struct TableError {
 
 impl fmt::Display for TableError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid FMI 2.0 variable table: {}",
-            self.problems.join("; ")
-        )
+        write!(f, "invalid variable table: {}", self.problems.join("; "))
     }
 }
 

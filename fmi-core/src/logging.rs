@@ -1,18 +1,22 @@
-//! Logging through the host's `fmi2CallbackLogger` (FMI 2.0) or `fmi3LogMessageCallback`
-//! (FMI 3.0, used by the `fmi3` layer): one logger, one category mask and one rule for what is
-//! always sent, whichever standard the instance was created through.
+//! Logging through the host's callback, whichever standard the instance was created through:
+//! one logger, one category mask and one rule for what is always sent. How a message reaches
+//! the host is the standard's [`Sink`]: FMI 2.0's variadic `fmi2CallbackLogger` (called as
+//! `logger(env, instanceName, status, category, "%s", message)`, so a message is never a format
+//! string), FMI 3.0's `fmi3LogMessageCallback`.
 //!
-//! Every message goes out as `logger(env, instanceName, status, category, "%s", message)`: the
-//! message is never used as a format string. Errors, fatal errors and discards (the reason a
-//! call did not return fmi2OK) are always sent when the host gave a logger; everything else only
-//! when its category is enabled (`loggingOn` at
-//! instantiation enables all categories, `fmi2SetDebugLogging` adds or removes some).
+//! Errors, fatal errors and discards (the reason a call did not return OK) are always sent
+//! when the host gave a logger; everything else only when its category is enabled (`loggingOn`
+//! at instantiation enables all categories, SetDebugLogging adds or removes some).
 
-use crate::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use crate::status::Status;
 use core::ffi::CStr;
-use core::ffi::{c_char, c_int, c_void};
+use core::ffi::{c_char, c_void};
 use std::ffi::CString;
 use std::fmt::{self, Write as _};
+
+/// The placeholder for a standard's function prefix in [`CATEGORIES`]' descriptions (`fmi2`,
+/// `fmi3`: "calls that return fmi3Error"), replaced where the XML is written.
+pub const PREFIX: &str = "{prefix}";
 
 /// The log categories declared in `<LogCategories>` (index = bit in the enable mask).
 pub const CATEGORIES: [(&CStr, &str); 6] = [
@@ -22,23 +26,23 @@ pub const CATEGORIES: [(&CStr, &str); 6] = [
     ),
     (
         c"logStatusWarning",
-        "Messages of calls that return fmi2Warning",
+        "Messages of calls that return {prefix}Warning",
     ),
     (
         c"logStatusDiscard",
-        "Messages of calls that return fmi2Discard",
+        "Messages of calls that return {prefix}Discard",
     ),
     (
         c"logStatusError",
-        "Messages of calls that return fmi2Error (always sent when a logger exists)",
+        "Messages of calls that return {prefix}Error (always sent when a logger exists)",
     ),
     (
         c"logStatusFatal",
-        "Messages of calls that return fmi2Fatal (always sent when a logger exists)",
+        "Messages of calls that return {prefix}Fatal (always sent when a logger exists)",
     ),
     (c"logCalls", "A trace line for every FMI function call"),
 ];
-/// `logAll` is accepted by `fmi2SetDebugLogging` as "every category" and is declared too.
+/// `logAll` is accepted by SetDebugLogging as "every category" and is declared too.
 pub const LOG_ALL: (&CStr, &str) = (c"logAll", "All of the categories above");
 
 /// Category indices.
@@ -55,27 +59,38 @@ pub enum Category {
 
 const ALL_MASK: u32 = (1 << CATEGORIES.len()) - 1;
 
-/// `fmi3LogMessageCallback` (FMI 3.0 `fmi3FunctionTypes.h`): not variadic, no instance name,
-/// the status as a C enum (an `int`). Declared here because [`Log`] sends through it; the
-/// `fmi3` crate's C types name the same type.
-pub type Fmi3LogMessage = unsafe extern "C" fn(
-    instance_environment: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
+/// How a standard's layer calls its host's callback with one message: `callback` is the
+/// host's function pointer as [`Sink::new`] was given it, the strings are NUL-terminated and
+/// alive for the call.
+pub type Emit = unsafe fn(
+    callback: *const (),
+    env: *mut c_void,
+    instance_name: &CStr,
+    status: Status,
+    category: &CStr,
+    message: &CStr,
 );
 
-/// The host's callback, of the standard the instance was created through.
+/// The host's logging callback and the standard's way of calling it.
 #[derive(Copy, Clone)]
-enum Sink {
-    Fmi2(fmi2CallbackLogger),
-    Fmi3(Fmi3LogMessage),
+pub struct Sink {
+    emit: Emit,
+    callback: *const (),
+}
+
+impl Sink {
+    /// # Safety
+    /// `emit` must call `callback` (the host's function pointer, cast to `*const ()`) with the
+    /// signature it has, and nothing else.
+    pub unsafe fn new(emit: Emit, callback: *const ()) -> Self {
+        Sink { emit, callback }
+    }
 }
 
 /// The logger of one instance. Models receive `&mut Log` in their hooks and `do_step`.
 pub struct Log {
     logger: Option<Sink>,
-    env: fmi2ComponentEnvironment,
+    env: *mut c_void,
     instance_name: CString,
     mask: u32,
     buf: String,
@@ -86,30 +101,11 @@ pub struct Log {
 unsafe impl Send for Log {}
 
 impl Log {
-    pub(crate) fn new(
-        logger: Option<fmi2CallbackLogger>,
-        env: fmi2ComponentEnvironment,
-        instance_name: &str,
-        logging_on: bool,
-    ) -> Self {
-        Self::with_sink(logger.map(Sink::Fmi2), env, instance_name, logging_on)
-    }
-
-    /// The logger of an FMI 3.0 instance: `logMessage` may be NULL (FMI 3.0 allows it; the
-    /// instance then logs nothing).
-    #[doc(hidden)]
-    pub fn new_fmi3(
-        logger: Option<Fmi3LogMessage>,
-        env: *mut c_void,
-        instance_name: &str,
-        logging_on: bool,
-    ) -> Self {
-        Self::with_sink(logger.map(Sink::Fmi3), env, instance_name, logging_on)
-    }
-
-    fn with_sink(
+    /// The logger of an instance named `instance_name`, sending through `logger` (None: the
+    /// host gave no callback, nothing is sent) with the host's environment pointer `env`.
+    pub fn new(
         logger: Option<Sink>,
-        env: fmi2ComponentEnvironment,
+        env: *mut c_void,
         instance_name: &str,
         logging_on: bool,
     ) -> Self {
@@ -135,22 +131,19 @@ impl Log {
 
     /// Informational message (category `logEvents`, status OK).
     pub fn info(&mut self, args: fmt::Arguments<'_>) {
-        self.log(fmi2Status::OK, Category::Events, args);
+        self.log(Status::OK, Category::Events, args);
     }
 
-    /// Warning (category `logStatusWarning`). The call still returns fmi2OK unless the model
+    /// Warning (category `logStatusWarning`). The call still returns OK unless the model
     /// reports otherwise.
     pub fn warning(&mut self, args: fmt::Arguments<'_>) {
-        self.log(fmi2Status::Warning, Category::StatusWarning, args);
+        self.log(Status::Warning, Category::StatusWarning, args);
     }
 
     /// Send one message if its category is enabled, or unconditionally for Discard/Error/Fatal.
-    pub fn log(&mut self, status: fmi2Status, cat: Category, args: fmt::Arguments<'_>) {
+    pub fn log(&mut self, status: Status, cat: Category, args: fmt::Arguments<'_>) {
         let Some(logger) = self.logger else { return };
-        let always = matches!(
-            status,
-            fmi2Status::Discard | fmi2Status::Error | fmi2Status::Fatal
-        );
+        let always = matches!(status, Status::Discard | Status::Error | Status::Fatal);
         if !always && (self.mask & (1 << cat as u32)) == 0 {
             return;
         }
@@ -162,28 +155,22 @@ impl Log {
         }
         self.buf.push('\0');
         let category = CATEGORIES[cat as usize].0;
-        let message = self.buf.as_ptr() as *const c_char;
-        match logger {
-            // SAFETY: the host gave us this C-variadic logger; "%s" consumes exactly one
-            // `char*`, which is our NUL-terminated buffer, alive for the duration of the call.
-            Sink::Fmi2(f) => unsafe {
-                f(
-                    self.env,
-                    self.instance_name.as_ptr(),
-                    status,
-                    category.as_ptr(),
-                    c"%s".as_ptr(),
-                    message,
-                );
-            },
-            // SAFETY: the host's fmi3LogMessageCallback; both strings are NUL-terminated and
-            // alive for the call. fmi2Status and fmi3Status share the values 0..=4, and only
-            // those are logged (fmi2Pending is never a log status).
-            Sink::Fmi3(f) => unsafe { f(self.env, status as c_int, category.as_ptr(), message) },
-        }
+        // SAFETY: one NUL at the end, none inside (replaced above).
+        let message = unsafe { CStr::from_ptr(self.buf.as_ptr() as *const c_char) };
+        // SAFETY: the sink's contract (`Sink::new`); every string is alive for the call.
+        unsafe {
+            (logger.emit)(
+                logger.callback,
+                self.env,
+                &self.instance_name,
+                status,
+                category,
+                message,
+            )
+        };
     }
 
-    /// `fmi2SetDebugLogging` semantics: with no categories, switch all on (`on`) or off;
+    /// SetDebugLogging semantics: with no categories, switch all on (`on`) or off;
     /// otherwise add (`on`) or remove the listed ones. Unknown names are rejected before
     /// anything changes.
     pub(crate) fn set_debug_logging(

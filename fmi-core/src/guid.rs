@@ -5,15 +5,17 @@
 //! categories and, for every variable, vr, name, type, causality, variability, effective
 //! initial, start, unit, min, max, nominal and both dependency lists. Descriptions, the model
 //! name and the default experiment are not part of the interface and do not change the GUID.
-//! Both the XML generator and `fmi2Instantiate` compute it from the same table, so the binary
-//! needs no file to know its GUID.
+//! Both standards' XML generators and instantiation compute it from the same table
+//! ([`crate::Interface`]), so the binary needs no file to know its GUID, and the FMI 2.0 `guid`
+//! and the FMI 3.0 `instantiationToken` of one model are the same string.
 
 use crate::logging::{CATEGORIES, LOG_ALL};
 use crate::model::ModelInfo;
 use crate::table::{Start, Variable};
 use sha2::{Digest, Sha256};
 
-/// Capability flags as written into `<CoSimulation>`; hashed into the GUID.
+/// The capability flags as FMI 2.0's `<CoSimulation>` writes them (`fmi2::xml`); hashed into
+/// the GUID of both standards (FMI 3.0's XML states the same capabilities in its own names).
 pub const CAPABILITIES: [(&str, &str); 10] = [
     ("needsExecutionTool", "false"),
     ("canHandleVariableCommunicationStepSize", "true"),
@@ -48,6 +50,8 @@ impl H {
 /// The 32-byte interface hash of a model.
 pub fn interface_hash(info: &ModelInfo, vars: &[Variable]) -> [u8; 32] {
     let mut h = H(Sha256::new());
+    // The hash's domain tag: it names the layer the GUIDs were first made by and is kept, so
+    // that every GUID stays what it was.
     h.str("fmi2 interface v1");
     h.str(info.model_identifier);
     h.bytes(&info.interface_revision.to_le_bytes());

@@ -1,15 +1,22 @@
-//! The generic instance `Instance<M>`: FMI 2.0 Co-Simulation state machine, variable access
-//! rules, stepping and FMUstate handling. Everything here is plain safe Rust on Rust types;
-//! [`crate::ffi`] turns C pointers into slices and calls these methods inside `catch_unwind`.
+//! The generic instance `Instance<M, S>` of model `M` created through standard `S`: the
+//! Co-Simulation state machine, variable access rules, stepping and FMUstate handling, written
+//! once for FMI 2.0 and FMI 3.0. What differs between the two is a [`Standard`] (the names of
+//! states and functions in messages, the instance's magic word, what a discarded step does,
+//! the standard's own per-instance data). Everything here is plain safe Rust on Rust types;
+//! [`crate::frame`] turns C pointers into slices and calls these methods inside
+//! `catch_unwind`.
 
+use crate::interface::Interface;
 use crate::logging::{Category, Log};
 use crate::model::{CoSimModel, ErrorKind, Experiment, InstantiationInfo, ModelError, StepOutcome};
 use crate::state::{self, FLAG_SETUP, FLAG_STOP, FLAG_TERMINATE, FLAG_TOL, Header};
+use crate::status::Status;
 use crate::table::{self, Causality, Initial, VarType, Variability, Variable};
-use crate::types::fmi2Status;
 
-/// The FMI 2.0 Co-Simulation states this layer can be in. `stepInProgress` and `stepCanceled`
-/// never occur: `fmi2DoStep` is synchronous (`canRunAsynchronuously = false`).
+/// The Co-Simulation states this layer can be in (FMI 2.0's names; FMI 3.0 calls them
+/// Instantiated, Initialization Mode, Step Mode, …: [`Standard::state_name`]). FMI 2.0's
+/// `stepInProgress` and `stepCanceled` never occur: steps are synchronous
+/// (`canRunAsynchronuously = false`).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub enum MachineState {
@@ -22,44 +29,40 @@ pub enum MachineState {
     Fatal = 7,
 }
 
-/// The standard an instance was created through (`fmi2Instantiate` or
-/// `fmi3InstantiateCoSimulation`). One `Instance` type serves both: the state machine, the
-/// variable rules, the FMUstate and the logging are the same code; the version changes the
-/// instance's magic word (an FMI 3.0 instance passed to an fmi2 function is refused like a
-/// foreign one) and the names of the states in messages.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum Version {
-    Fmi2,
-    Fmi3,
-}
-
-impl Version {
-    const fn magic(self) -> u64 {
-        match self {
-            Version::Fmi2 => u64::from_le_bytes(*b"FMI2INST"),
-            Version::Fmi3 => u64::from_le_bytes(*b"FMI3INST"),
-        }
-    }
+/// What one FMI standard changes in the shared instance: implemented by the `fmi2` crate
+/// (`fmi2::Fmi2`) and the `fmi3` crate (`fmi3::Fmi3`), which are otherwise translations of
+/// their C API onto this core. The state machine, the variable rules, the FMU state, the panic
+/// frame and the logging are this crate's, the same for both.
+pub trait Standard: Sized + 'static {
+    /// "FMI 2.0", "FMI 3.0".
+    const NAME: &'static str;
+    /// The first word of every instance made through this standard: an instance of the other
+    /// standard (or of another binary), passed to this one's functions, is refused as foreign.
+    const INSTANCE_MAGIC: u64;
+    /// The step function's name, for the call trace ("fmi2DoStep").
+    const DO_STEP: &'static str;
+    /// What the GUID is called at instantiation ("GUID", "instantiationToken").
+    const TOKEN: &'static str;
+    /// The Boolean literals, for messages ("fmi2True", "fmi2False").
+    const TRUE: &'static str;
+    const FALSE: &'static str;
+    /// Whether a step the model discarded without computing any of it keeps the instance in
+    /// Step Mode, from which a master may retry (FMI 3.0 §2.2.3: "in the same state as before
+    /// the call"), instead of entering stepFailed (FMI 2.0: only a restore, a reset or
+    /// terminate lead on).
+    const DISCARD_KEEPS_STEP_MODE: bool;
+    /// What this standard's layer keeps per instance besides the core (FMI 3.0: the array
+    /// layout of the interface and a scratch buffer).
+    type InstanceData: Send + 'static;
+    /// The state's name in this standard's words.
+    fn state_name(s: MachineState) -> &'static str;
+    /// This standard's data for an instance of `interface`; an error (an interface this
+    /// standard cannot export) fails the instantiation with the message.
+    fn instance_data(interface: &'static Interface) -> Result<Self::InstanceData, String>;
 }
 
 impl MachineState {
-    /// The state's name in the standard of `v` (FMI 3.0 calls stepComplete *Step Mode*;
-    /// stepFailed is Step Mode after an fmi3Discard of a step the model computed in part,
-    /// from which only a restore, reset or terminate leads on: a discard of a step not
-    /// computed at all keeps Step Mode).
-    pub const fn name_in(self, v: Version) -> &'static str {
-        match (v, self) {
-            (Version::Fmi3, MachineState::Instantiated) => "Instantiated",
-            (Version::Fmi3, MachineState::InitializationMode) => "Initialization Mode",
-            (Version::Fmi3, MachineState::StepComplete) => "Step Mode",
-            (Version::Fmi3, MachineState::StepFailed) => "Step Mode after fmi3Discard",
-            (Version::Fmi3, MachineState::Terminated) => "Terminated",
-            (Version::Fmi3, MachineState::Error) => "error",
-            (Version::Fmi3, MachineState::Fatal) => "fatal",
-            (Version::Fmi2, s) => s.name(),
-        }
-    }
-
+    /// The state's FMI 2.0 name (the name in messages of [`Standard::state_name`]).
     pub const fn name(self) -> &'static str {
         match self {
             MachineState::Instantiated => "instantiated",
@@ -146,7 +149,7 @@ impl From<ModelError> for Fail {
     }
 }
 
-pub type CallResult = Result<fmi2Status, Fail>;
+pub type CallResult = Result<Status, Fail>;
 
 pub(crate) const STATE_TAG: u64 = u64::from_le_bytes(*b"FMI2SBOX");
 
@@ -174,30 +177,31 @@ pub(crate) struct InstanceHeader {
 }
 
 impl InstanceHeader {
-    fn ours(v: Version) -> Self {
+    fn ours(magic: u64) -> Self {
         InstanceHeader {
-            magic: v.magic(),
+            magic,
             library: &LIBRARY as *const u8 as usize,
         }
     }
 }
 
-/// Is `p` a live instance made by this binary through the API of `v`? Reads the 16-byte
+/// Is `p` a live instance made by this binary through the API of `S`? Reads the 16-byte
 /// header only.
 ///
 /// # Safety
 /// `p` must be NULL or point to at least 16 readable bytes (a component returned by an FMU
 /// built with this layer, live). A freed or garbage pointer is undefined behaviour in the master.
-pub(crate) unsafe fn is_ours<M: CoSimModel>(p: *const Instance<M>, v: Version) -> bool {
+pub(crate) unsafe fn is_ours<M: CoSimModel, S: Standard>(p: *const Instance<M, S>) -> bool {
     // SAFETY: per the contract; an unaligned read, as `p` comes from the host.
     !p.is_null()
-        && unsafe { (p as *const InstanceHeader).read_unaligned() } == InstanceHeader::ours(v)
+        && unsafe { (p as *const InstanceHeader).read_unaligned() }
+            == InstanceHeader::ours(S::INSTANCE_MAGIC)
 }
 
 /// One FMU instance. Owns the model, its logger, the per-variable string buffers returned by
-/// `fmi2GetString`, and every FMUstate it handed out (freed with the instance).
+/// the String getter, and every FMUstate it handed out (freed with the instance).
 #[repr(C)]
-pub struct Instance<M: CoSimModel> {
+pub struct Instance<M: CoSimModel, S: Standard> {
     /// First, at offset 0 (see [`InstanceHeader`]).
     header: InstanceHeader,
     pub(crate) model: M,
@@ -211,83 +215,86 @@ pub struct Instance<M: CoSimModel> {
     setup_done: bool,
     last_successful_time: f64,
     terminate_requested: bool,
-    guid16: [u8; 16],
-    /// `fmi2GetString` results, one buffer per table index (NUL-terminated when used).
+    /// The instance's interface; `vars`, `index` and `settable` are its parts, kept here so a
+    /// per-value lookup reads them from the instance.
+    interface: &'static Interface,
+    vars: &'static [Variable],
+    /// Table positions by value reference (O(1) lookups in the per-step calls).
+    index: &'static table::VrIndex,
+    /// The states each variable may be set in, by table position.
+    settable: &'static [u16],
+    /// String getter results, one buffer per table index (NUL-terminated when used).
     strings: Vec<Vec<u8>>,
     /// FMUstates created by this instance.
     states: Vec<*mut FmuStateBox>,
-    /// Table positions by value reference (O(1) lookups in the per-step calls).
-    index: &'static table::VrIndex,
-    /// The standard this instance was created through.
-    version: Version,
-    /// Scratch space of the FMI 3.0 layer: an array reference expanded into its elements'
-    /// table value references (kept, so a per-step call allocates only the first time).
-    #[doc(hidden)]
-    pub scratch: Vec<u32>,
+    /// The standard's own per-instance data ([`Standard::InstanceData`]).
+    data: S::InstanceData,
 }
 
 // SAFETY: every raw pointer in `Instance` is to memory it owns exclusively (FMUstate boxes);
 // the logger's environment pointer is only passed back to the host. FMI forbids concurrent
 // calls on one instance, but an instance may move between threads.
-unsafe impl<M: CoSimModel> Send for Instance<M> {}
+unsafe impl<M: CoSimModel, S: Standard> Send for Instance<M, S> {}
 
 /// Relative time tolerance of SPEC §9: 1e-9 · max(1, |t|).
 pub fn time_tolerance(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
+/// The table position and variable of `vr`, which must be of type `ty`.
 #[inline(always)]
-fn var<M: CoSimModel>(
+fn var(
+    vars: &'static [Variable],
     index: &table::VrIndex,
     vr: u32,
     ty: VarType,
 ) -> Result<(usize, &'static Variable), Fail> {
-    match index.get(vr) {
-        Some(i) if M::VARIABLES[i].ty == ty => Ok((i, &M::VARIABLES[i])),
-        found => Err(var_error::<M>(found, vr, ty)),
+    match index.get(vr).map(|i| (i, &vars[i])) {
+        Some((i, v)) if v.ty == ty => Ok((i, v)),
+        found => Err(var_error(found.map(|(_, v)| v), vr, ty)),
     }
 }
 
 /// The message of a failed [`var`] (kept out of the per-value path).
 #[cold]
 #[inline(never)]
-fn var_error<M: CoSimModel>(found: Option<usize>, vr: u32, ty: VarType) -> Fail {
+fn var_error(found: Option<&Variable>, vr: u32, ty: VarType) -> Fail {
     match found {
         None => Fail::Arg(format!("unknown value reference {vr}")),
-        Some(i) => {
-            let v = &M::VARIABLES[i];
-            Fail::Arg(format!(
-                "value reference {vr} is \"{}\" of type {}, not {}",
-                v.name,
-                v.ty.xml_name(),
-                ty.xml_name()
-            ))
-        }
+        Some(v) => Fail::Arg(format!(
+            "value reference {vr} is \"{}\" of type {}, not {}",
+            v.name,
+            v.ty.xml_name(),
+            ty.xml_name()
+        )),
     }
 }
 
-/// May `v` be set with fmi2SetXXX in state `st`? (FMI 2.0 §2.2.7 and the §4.2.4 table, with
-/// inputs also accepted in *instantiated*, as fmpy and FMI 3.0 do.)
-pub fn settable(v: &Variable, st: MachineState) -> Result<(), String> {
-    settable_in(v, st, Version::Fmi2)
+/// May `v` be set in state `st`, by the rules of FMI 2.0 §2.2.7 and the §4.2.4 table (with
+/// inputs also accepted in *instantiated*, as fmpy and FMI 3.0 do)? The refusal names the
+/// state as standard `S` does. The rules are the same in FMI 3.0 for a Co-Simulation FMU
+/// without structural parameters (§2.3.3 / the Co-Simulation state table): before
+/// initialization variables with initial exact/approx and inputs; in Initialization Mode
+/// initial exact and inputs; in Step Mode inputs and tunable parameters.
+#[inline]
+pub fn settable<S: Standard>(v: &Variable, st: MachineState) -> Result<(), String> {
+    allowed::<S>(v, settable_states(v), st)
 }
 
-/// [`settable`], with the state named as in the standard `version`. The rules are the same in
-/// FMI 3.0 for a Co-Simulation FMU without structural parameters (§2.3.3 / the Co-Simulation
-/// state table): before initialization variables with initial exact/approx and inputs; in
-/// Initialization Mode initial exact and inputs; in Step Mode inputs and tunable parameters.
-#[inline]
-pub fn settable_in(v: &Variable, st: MachineState, version: Version) -> Result<(), String> {
-    if settable_states(v) & st.bit() != 0 {
+/// The rule of [`settable`] with the variable's states already derived (the per-value path:
+/// [`Interface::settable`]).
+#[inline(always)]
+fn allowed<S: Standard>(v: &Variable, states: u16, st: MachineState) -> Result<(), String> {
+    if states & st.bit() != 0 {
         Ok(())
     } else {
-        Err(not_settable(v, st, version))
+        Err(not_settable::<S>(v, st))
     }
 }
 
 /// The states in which `v` may be set, as a mask of [`MachineState::bit`]s: the rules of
-/// [`settable_in`] as a few comparisons, so that a setter checks a value with one bit test
-/// (the per-value path of every step's inputs).
+/// [`settable`] as a few comparisons, derived once per variable ([`Interface::settable`]) so
+/// that a setter checks a value with one bit test (the per-value path of every step's inputs).
 #[inline]
 pub const fn settable_states(v: &Variable) -> u16 {
     if matches!(v.variability, Variability::Constant)
@@ -313,10 +320,10 @@ pub const fn settable_states(v: &Variable) -> u16 {
     states
 }
 
-/// Why `v` cannot be set in `st` (the failure of [`settable_in`]).
+/// Why `v` cannot be set in `st` (the failure of [`settable`]).
 #[cold]
 #[inline(never)]
-fn not_settable(v: &Variable, st: MachineState, version: Version) -> String {
+fn not_settable<S: Standard>(v: &Variable, st: MachineState) -> String {
     let why = if v.variability == Variability::Constant {
         "constants are never set"
     } else if v.causality == Causality::Independent {
@@ -340,7 +347,7 @@ fn not_settable(v: &Variable, st: MachineState, version: Version) -> String {
         v.name,
         v.causality.xml_name(),
         v.variability.xml_name(),
-        st.name_in(version)
+        S::state_name(st)
     )
 }
 
@@ -386,28 +393,29 @@ fn run_vr(first_vr: u32, k: usize) -> Result<u32, Fail> {
 /// `previous` (the position of the value before it in the call, `usize::MAX` for none): the
 /// table is sorted by value reference, so the next element of a vector is there.
 #[inline(always)]
-fn next_position<M: CoSimModel>(
+fn next_position(
+    vars: &'static [Variable],
     index: &table::VrIndex,
     previous: usize,
     vr: u32,
     ty: VarType,
 ) -> Result<usize, Fail> {
-    match M::VARIABLES.get(previous.wrapping_add(1)) {
+    match vars.get(previous.wrapping_add(1)) {
         Some(v) if v.vr == vr && v.ty == ty => Ok(previous.wrapping_add(1)),
-        _ => var::<M>(index, vr, ty).map(|(i, _)| i),
+        _ => var(vars, index, vr, ty).map(|(i, _)| i),
     }
 }
 
-impl<M: CoSimModel> Instance<M> {
+impl<M: CoSimModel, S: Standard> Instance<M, S> {
     pub(crate) fn new(
         model: M,
         log: Log,
         info: InstantiationInfo,
-        guid16: [u8; 16],
-        version: Version,
+        interface: &'static Interface,
+        data: S::InstanceData,
     ) -> Self {
         Instance {
-            header: InstanceHeader::ours(version),
+            header: InstanceHeader::ours(S::INSTANCE_MAGIC),
             model,
             log,
             info,
@@ -419,18 +427,29 @@ impl<M: CoSimModel> Instance<M> {
             setup_done: false,
             last_successful_time: 0.0,
             terminate_requested: false,
-            guid16,
-            strings: vec![Vec::new(); M::VARIABLES.len()],
+            interface,
+            vars: interface.variables(),
+            index: interface.index(),
+            settable: interface.settable(),
+            strings: vec![Vec::new(); interface.variables().len()],
             states: Vec::new(),
-            index: table::index_of(M::VARIABLES),
-            version,
-            scratch: Vec::new(),
+            data,
         }
     }
 
-    /// The standard this instance was created through.
-    pub fn version(&self) -> Version {
-        self.version
+    /// The interface this instance was created with.
+    pub fn interface(&self) -> &'static Interface {
+        self.interface
+    }
+
+    /// The standard's own data of this instance.
+    pub fn data(&self) -> &S::InstanceData {
+        &self.data
+    }
+
+    /// The standard's own data of this instance, writable.
+    pub fn data_mut(&mut self) -> &mut S::InstanceData {
+        &mut self.data
     }
 
     /// The current state (for the FMI 3.0 layer's out-arguments and messages).
@@ -440,7 +459,7 @@ impl<M: CoSimModel> Instance<M> {
 
     /// The current state's name in this instance's standard.
     pub fn state_name(&self) -> &'static str {
-        self.state.name_in(self.version)
+        S::state_name(self.state)
     }
 
     /// Free every FMUstate and invalidate the instance (called by fmi2FreeInstance).
@@ -485,7 +504,7 @@ impl<M: CoSimModel> Instance<M> {
         self.stop_time = stop;
         self.time = start;
         self.setup_done = true;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn enter_initialization_mode(&mut self) -> CallResult {
@@ -497,7 +516,7 @@ impl<M: CoSimModel> Instance<M> {
         self.model.enter_initialization(&exp, &mut self.log)?;
         self.time = self.start_time;
         self.state = MachineState::InitializationMode;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn exit_initialization_mode(&mut self) -> CallResult {
@@ -505,17 +524,17 @@ impl<M: CoSimModel> Instance<M> {
         self.state = MachineState::StepComplete;
         self.last_successful_time = self.time;
         self.check_finite("after initialization")?;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn terminate(&mut self) -> CallResult {
         self.model.terminate(&mut self.log)?;
         self.state = MachineState::Terminated;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn reset(&mut self) -> CallResult {
-        self.model.reset(&self.info)?;
+        self.model.reset(&self.info, self.interface)?;
         self.state = MachineState::Instantiated;
         self.time = 0.0;
         self.start_time = 0.0;
@@ -524,14 +543,14 @@ impl<M: CoSimModel> Instance<M> {
         self.setup_done = false;
         self.last_successful_time = 0.0;
         self.terminate_requested = false;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
         self.log
             .set_debug_logging(on, categories)
             .map_err(Fail::Arg)?;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     // ---- stepping ----------------------------------------------------------------------
@@ -559,15 +578,9 @@ impl<M: CoSimModel> Instance<M> {
         }
         if self.log.enabled(Category::Calls) {
             self.log.log(
-                fmi2Status::OK,
+                Status::OK,
                 Category::Calls,
-                format_args!(
-                    "{}: t = {t}, h = {h}",
-                    match self.version {
-                        Version::Fmi2 => "fmi2DoStep",
-                        Version::Fmi3 => "fmi3DoStep",
-                    }
-                ),
+                format_args!("{}: t = {t}, h = {h}", S::DO_STEP),
             );
         }
         // The master's communication point (within tolerance) becomes the FMU time, so the two
@@ -579,9 +592,10 @@ impl<M: CoSimModel> Instance<M> {
                 // only a restore, a reset or terminate (stepFailed). FMI 3.0's fmi3Discard
                 // leaves the FMU "in the same state as before the call" (§2.2.3), from which
                 // a master may retry (other inputs, a smaller step): it stays in Step Mode.
-                let (state, retry) = match self.version {
-                    Version::Fmi2 => (MachineState::StepFailed, ""),
-                    Version::Fmi3 => (MachineState::StepComplete, ": the step may be retried"),
+                let (state, retry) = if S::DISCARD_KEEPS_STEP_MODE {
+                    (MachineState::StepComplete, ": the step may be retried")
+                } else {
+                    (MachineState::StepFailed, "")
                 };
                 self.state = state;
                 self.last_successful_time = self.time;
@@ -599,7 +613,7 @@ impl<M: CoSimModel> Instance<M> {
                 self.time = end;
                 self.last_successful_time = end;
                 self.check_finite("after the step")?;
-                Ok(fmi2Status::OK)
+                Ok(Status::OK)
             }
             StepOutcome::Discard { reached, terminate } => {
                 if !(reached.is_finite() && reached >= t && reached <= end) {
@@ -631,7 +645,7 @@ impl<M: CoSimModel> Instance<M> {
         if self.model.outputs_finite() == Some(true) {
             return Ok(());
         }
-        for v in M::VARIABLES {
+        for v in self.vars {
             if v.ty == VarType::Real
                 && matches!(
                     v.causality,
@@ -658,7 +672,7 @@ impl<M: CoSimModel> Instance<M> {
 
     fn check_all(&self, vrs: &[u32], ty: VarType) -> Result<(), Fail> {
         for &vr in vrs {
-            var::<M>(self.index, vr, ty)?;
+            var(self.vars, self.index, vr, ty)?;
         }
         Ok(())
     }
@@ -668,20 +682,20 @@ impl<M: CoSimModel> Instance<M> {
         // outputs, which the check below would pass anyway (the lookups are ~7 % of a
         // closed-loop step). Otherwise `out` may hold partial values, overwritten below.
         if self.model.get_reals(vrs, out)? {
-            return Ok(fmi2Status::OK);
+            return Ok(Status::OK);
         }
         self.check_all(vrs, VarType::Real)?;
         for (o, &vr) in out.iter_mut().zip(vrs) {
             // Every vr was just checked: a Real of this table.
             *o = self.real_value(vr)?;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     /// One checked Real's value: the time for the independent variable, else the model's.
     #[inline]
     fn real_value(&self, vr: u32) -> Result<f64, Fail> {
-        let (_, v) = var::<M>(self.index, vr, VarType::Real)?;
+        let (_, v) = var(self.vars, self.index, vr, VarType::Real)?;
         Ok(if v.causality == Causality::Independent {
             self.time
         } else {
@@ -695,7 +709,7 @@ impl<M: CoSimModel> Instance<M> {
     #[inline]
     pub fn get_real_run(&self, first_vr: u32, out: &mut [f64]) -> CallResult {
         if self.model.get_real_run(first_vr, out)? {
-            return Ok(fmi2Status::OK);
+            return Ok(Status::OK);
         }
         self.get_real_run_by_value(first_vr, out)
     }
@@ -708,7 +722,7 @@ impl<M: CoSimModel> Instance<M> {
         for (k, o) in out.iter_mut().enumerate() {
             *o = self.real_value(run_vr(first_vr, k)?)?;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult {
@@ -716,7 +730,7 @@ impl<M: CoSimModel> Instance<M> {
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = self.model.get_integer(vr)?;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn get_boolean(&self, vrs: &[u32], out: &mut [i32]) -> CallResult {
@@ -724,7 +738,7 @@ impl<M: CoSimModel> Instance<M> {
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = self.model.get_boolean(vr)? as i32;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     /// Fills `out` with pointers into the instance's per-variable buffers; they stay valid
@@ -732,7 +746,7 @@ impl<M: CoSimModel> Instance<M> {
     pub fn get_string(&mut self, vrs: &[u32], out: &mut [*const core::ffi::c_char]) -> CallResult {
         self.check_all(vrs, VarType::String)?;
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            let (i, v) = var::<M>(self.index, vr, VarType::String)?;
+            let (i, v) = var(self.vars, self.index, vr, VarType::String)?;
             let s = self.model.get_string(vr)?;
             if s.contains('\0') {
                 return Err(Fail::Arg(format!(
@@ -746,7 +760,7 @@ impl<M: CoSimModel> Instance<M> {
             buf.push(0);
             *o = buf.as_ptr() as *const core::ffi::c_char;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     // ---- setters: validate everything, then write ----------------------------------------
@@ -767,14 +781,14 @@ impl<M: CoSimModel> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         let mut previous = usize::MAX;
         for (&vr, &x) in vrs.iter().zip(values) {
-            let i = next_position::<M>(self.index, previous, vr, VarType::Real)?;
-            self.check_real(&M::VARIABLES[i], x)?;
+            let i = next_position(self.vars, self.index, previous, vr, VarType::Real)?;
+            self.check_real(i, &self.vars[i], x)?;
             previous = i;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
             self.model.set_real(vr, x).map_err(Self::after_validation)?;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     /// May the Reals with value references `first_vr, first_vr + 1, …` (an FMI 3.0 array) be
@@ -785,15 +799,15 @@ impl<M: CoSimModel> Instance<M> {
         if values.is_empty() {
             return Ok(());
         }
-        let (start, _) = var::<M>(self.index, first_vr, VarType::Real)?;
-        let Some(run) = table::consecutive(M::VARIABLES, start, first_vr, values.len()) else {
+        let (start, _) = var(self.vars, self.index, first_vr, VarType::Real)?;
+        let Some(run) = table::consecutive(self.vars, start, first_vr, values.len()) else {
             return Err(self.missing_from_run(first_vr, values.len()));
         };
         for (k, (v, &x)) in run.iter().zip(values).enumerate() {
             if v.ty != VarType::Real {
-                return Err(var_error::<M>(Some(start + k), v.vr, VarType::Real));
+                return Err(var_error(Some(v), v.vr, VarType::Real));
             }
-            self.check_real(v, x)?;
+            self.check_real(start + k, v, x)?;
         }
         Ok(())
     }
@@ -804,7 +818,7 @@ impl<M: CoSimModel> Instance<M> {
     fn missing_from_run(&self, first_vr: u32, len: usize) -> Fail {
         for k in 0..len {
             if let Err(e) =
-                run_vr(first_vr, k).and_then(|vr| var::<M>(self.index, vr, VarType::Real))
+                run_vr(first_vr, k).and_then(|vr| var(self.vars, self.index, vr, VarType::Real))
             {
                 return e;
             }
@@ -814,11 +828,11 @@ impl<M: CoSimModel> Instance<M> {
         ))
     }
 
-    /// Every setter's rules for one Real: settable in this state, finite, inside
-    /// `[min, max]`, and the model's `validate_real`.
+    /// Every setter's rules for one Real, the variable at table position `i`: settable in this
+    /// state, finite, inside `[min, max]`, and the model's `validate_real`.
     #[inline(always)]
-    fn check_real(&self, v: &Variable, x: f64) -> Result<(), Fail> {
-        settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
+    fn check_real(&self, i: usize, v: &Variable, x: f64) -> Result<(), Fail> {
+        allowed::<S>(v, self.settable[i], self.state).map_err(Fail::Arg)?;
         if !x.is_finite() {
             return Err(not_finite(v, x));
         }
@@ -855,8 +869,8 @@ impl<M: CoSimModel> Instance<M> {
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         for (&vr, &x) in vrs.iter().zip(values) {
-            let (_, v) = var::<M>(self.index, vr, VarType::Integer)?;
-            settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
+            let (i, v) = var(self.vars, self.index, vr, VarType::Integer)?;
+            allowed::<S>(v, self.settable[i], self.state).map_err(Fail::Arg)?;
             check_bounds(v, x as f64)?;
             self.model.validate_integer(vr, x)?;
         }
@@ -865,21 +879,19 @@ impl<M: CoSimModel> Instance<M> {
                 .set_integer(vr, x)
                 .map_err(Self::after_validation)?;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         for (&vr, &x) in vrs.iter().zip(values) {
-            let (_, v) = var::<M>(self.index, vr, VarType::Boolean)?;
-            settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
+            let (i, v) = var(self.vars, self.index, vr, VarType::Boolean)?;
+            allowed::<S>(v, self.settable[i], self.state).map_err(Fail::Arg)?;
             if x != 0 && x != 1 {
-                let (t, f) = match self.version {
-                    Version::Fmi2 => ("fmi2True", "fmi2False"),
-                    Version::Fmi3 => ("fmi3True", "fmi3False"),
-                };
                 return Err(Fail::Arg(format!(
-                    "value {x} for \"{}\" is neither {t} (1) nor {f} (0)",
-                    v.name
+                    "value {x} for \"{}\" is neither {} (1) nor {} (0)",
+                    v.name,
+                    S::TRUE,
+                    S::FALSE
                 )));
             }
         }
@@ -888,13 +900,13 @@ impl<M: CoSimModel> Instance<M> {
                 .set_boolean(vr, x == 1)
                 .map_err(Self::after_validation)?;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> CallResult {
         for (&vr, &x) in vrs.iter().zip(values) {
-            let (_, v) = var::<M>(self.index, vr, VarType::String)?;
-            settable_in(v, self.state, self.version).map_err(Fail::Arg)?;
+            let (i, v) = var(self.vars, self.index, vr, VarType::String)?;
+            allowed::<S>(v, self.settable[i], self.state).map_err(Fail::Arg)?;
             self.model.validate_string(vr, x)?;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -902,7 +914,7 @@ impl<M: CoSimModel> Instance<M> {
                 .set_string(vr, x)
                 .map_err(Self::after_validation)?;
         }
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     // ---- status ------------------------------------------------------------------------
@@ -944,19 +956,21 @@ impl<M: CoSimModel> Instance<M> {
     /// Serialize the instance into `out` (reusing its capacity).
     pub fn save(&self, out: &mut Vec<u8>) {
         let h = self.header();
-        state::encode(out, &self.guid16, &h, |o| self.model.save_state(o));
+        state::encode(out, self.interface.guid_bytes(), &h, |o| {
+            self.model.save_state(o)
+        });
     }
 
     /// Validate a serialized state completely (not the model payload).
     pub fn check_bytes(&self, bytes: &[u8]) -> Result<(), Fail> {
-        state::decode(bytes, &self.guid16)
+        state::decode(bytes, self.interface.guid_bytes())
             .map(|_| ())
             .map_err(Fail::Arg)
     }
 
     /// Restore from serialized bytes; on error the instance is unchanged.
     pub fn restore(&mut self, bytes: &[u8]) -> CallResult {
-        let (h, payload) = state::decode(bytes, &self.guid16).map_err(Fail::Arg)?;
+        let (h, payload) = state::decode(bytes, self.interface.guid_bytes()).map_err(Fail::Arg)?;
         let machine = MachineState::from_u8(h.machine)
             .ok_or_else(|| Fail::Arg(format!("invalid machine state {}", h.machine)))?;
         self.model.restore_state(payload)?;
@@ -968,7 +982,7 @@ impl<M: CoSimModel> Instance<M> {
         self.setup_done = h.flags & FLAG_SETUP != 0;
         self.terminate_requested = h.flags & FLAG_TERMINATE != 0;
         self.last_successful_time = h.last_successful_time;
-        Ok(fmi2Status::OK)
+        Ok(Status::OK)
     }
 
     pub(crate) fn owns_state(&self, p: *mut FmuStateBox) -> bool {
@@ -1016,6 +1030,29 @@ impl<M: CoSimModel> Instance<M> {
 mod tests {
     use super::*;
     use MachineState as S;
+
+    /// A standard that names its states in capitals, to see whose names a refusal uses.
+    struct Loud;
+
+    impl Standard for Loud {
+        const NAME: &'static str = "LOUD";
+        const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"LOUDINST");
+        const DO_STEP: &'static str = "loudDoStep";
+        const TOKEN: &'static str = "token";
+        const TRUE: &'static str = "YES";
+        const FALSE: &'static str = "NO";
+        const DISCARD_KEEPS_STEP_MODE: bool = false;
+        type InstanceData = ();
+        fn state_name(s: MachineState) -> &'static str {
+            match s {
+                S::StepComplete => "STEP",
+                other => other.name(),
+            }
+        }
+        fn instance_data(_: &'static Interface) -> Result<(), String> {
+            Ok(())
+        }
+    }
 
     const STATES: [MachineState; 7] = [
         S::Instantiated,
@@ -1073,7 +1110,7 @@ mod tests {
         ];
         for (v, allowed) in &cases {
             for st in STATES {
-                let got = settable_in(v, st, Version::Fmi2);
+                let got = settable::<Loud>(v, st);
                 assert_eq!(
                     got.is_ok(),
                     allowed.contains(&st),
@@ -1083,7 +1120,8 @@ mod tests {
                 );
                 if let Err(why) = got {
                     assert!(
-                        why.contains(&format!("\"{}\"", v.name)) && why.contains(st.name()),
+                        why.contains(&format!("\"{}\"", v.name))
+                            && why.contains(Loud::state_name(st)),
                         "{why}"
                     );
                 }
@@ -1094,8 +1132,8 @@ mod tests {
     #[test]
     fn a_refusal_names_the_state_of_its_standard_and_a_run_ends_at_the_largest_reference() {
         let v = Variable::real("k", 3).parameter(1.0);
-        let e = settable_in(&v, S::StepComplete, Version::Fmi3).unwrap_err();
-        assert!(e.contains("in state Step Mode"), "{e}");
+        let e = settable::<Loud>(&v, S::StepComplete).unwrap_err();
+        assert!(e.contains("in state STEP"), "{e}");
         assert_eq!(run_vr(u32::MAX, 0).ok(), Some(u32::MAX));
         assert!(run_vr(u32::MAX, 1).is_err());
     }

@@ -13,7 +13,7 @@ pub struct Runs {
     pub written_whole: usize,
 }
 
-/// For every Real block of `M::VARIABLES` (an FMI 3.0 array): a whole read the model answers
+/// For every Real block of `M`'s build-time interface (an FMI 3.0 array): a whole read the model answers
 /// must equal, bit for bit, the elements read one by one with `get_real`; a whole write the
 /// model takes must be what `get_real` then reads back, and one it refuses must have written
 /// nothing. Written blocks get their values back afterwards, so the model is left as it was.
@@ -23,7 +23,10 @@ pub fn check_real_runs<M: CoSimModel>(model: &mut M) -> Result<Runs, String> {
         read_whole: 0,
         written_whole: 0,
     };
-    let firsts = M::VARIABLES
+    let vars = crate::interface::<M>()
+        .map_err(|e| format!("the model's interface: {e}"))?
+        .variables();
+    let firsts = vars
         .iter()
         .filter(|v| v.ty == VarType::Real && v.block.is_some_and(|b| b.index == 0));
     for first in firsts {
