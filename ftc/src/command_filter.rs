@@ -12,11 +12,16 @@ pub struct CommandFilter {
 
 impl Default for CommandFilter {
     fn default() -> Self {
-        Self {
-            omega: 15.0,
-            zeta: 1.0,
-        }
+        Self::DEFAULT
     }
+}
+
+impl CommandFilter {
+    /// SPEC §6's filter.
+    pub const DEFAULT: CommandFilter = CommandFilter {
+        omega: 15.0,
+        zeta: 1.0,
+    };
 }
 
 impl CommandFilter {

@@ -6,10 +6,10 @@
 //! each code integrates the blocks it uses.
 
 use nalgebra::{SMatrix, SVector, Vector2, Vector4};
+use octorotor::PlantParams;
 use octorotor::geometry::{self, PerRotor, RotorMap};
 use octorotor::rk4::{self, DT_MAX};
 use octorotor::snapshot::{Reader, SnapshotError, Writer};
-use octorotor::{Geometry, PlantParams};
 
 use crate::gains::{Ftc1Gains, Gains, GainsError, ObserverDesign, fixed_matrix};
 use crate::inner::{InnerModel, InnerState};
@@ -68,8 +68,29 @@ pub struct ControllerOutputs {
 }
 
 impl ControllerOutputs {
-    /// Every output is finite.
-    pub fn is_finite(&self) -> bool {
+    /// How many parts [`ControllerOutputs::parts`] has.
+    pub const PARTS: usize = 9;
+
+    /// Part `i` of [`ControllerOutputs::parts`], if there is one.
+    #[inline]
+    pub fn part(&self, i: usize) -> Option<&[f64]> {
+        Some(match i {
+            0 => self.omega_cmd.as_slice(),
+            1 => self.u.as_slice(),
+            2 => self.fa_hat.as_slice(),
+            3 => self.fs_hat.as_slice(),
+            4 => self.x_hat.as_slice(),
+            5 => self.delta.as_slice(),
+            6 => core::slice::from_ref(&self.rho_bar),
+            7 => self.att_cmd.as_slice(),
+            8 => self.x_ref.as_slice(),
+            _ => return None,
+        })
+    }
+
+    /// Every output, part by part (the field order) — the one order every flattening of the
+    /// outputs uses: the snapshot, the FMU's output blocks, the recorded samples.
+    pub fn parts(&self) -> [&[f64]; Self::PARTS] {
         [
             self.omega_cmd.as_slice(),
             self.u.as_slice(),
@@ -77,12 +98,32 @@ impl ControllerOutputs {
             self.fs_hat.as_slice(),
             self.x_hat.as_slice(),
             self.delta.as_slice(),
-            &[self.rho_bar],
+            core::slice::from_ref(&self.rho_bar),
             self.att_cmd.as_slice(),
             self.x_ref.as_slice(),
         ]
-        .iter()
-        .all(|part| part.iter().all(|v| v.is_finite()))
+    }
+
+    /// [`ControllerOutputs::parts`], writable.
+    pub fn parts_mut(&mut self) -> [&mut [f64]; Self::PARTS] {
+        [
+            self.omega_cmd.as_mut_slice(),
+            self.u.as_mut_slice(),
+            self.fa_hat.as_mut_slice(),
+            self.fs_hat.as_mut_slice(),
+            self.x_hat.as_mut_slice(),
+            self.delta.as_mut_slice(),
+            core::slice::from_mut(&mut self.rho_bar),
+            self.att_cmd.as_mut_slice(),
+            self.x_ref.as_mut_slice(),
+        ]
+    }
+
+    /// Every output is finite.
+    pub fn is_finite(&self) -> bool {
+        self.parts()
+            .iter()
+            .all(|part| part.iter().all(|v| v.is_finite()))
     }
 
     /// What the controller shows before its first step: hover on every rotor, zeros elsewhere
@@ -360,21 +401,7 @@ impl Controller {
         for byte in gains.as_bytes() {
             w.u32(u32::from(*byte));
         }
-        let p = &self.config.params;
-        w.f64s(&[
-            p.m,
-            p.g,
-            p.ixx,
-            p.iyy,
-            p.izz,
-            p.jr,
-            p.b,
-            p.d,
-            p.l,
-            p.omega_max,
-            p.tau_motor,
-        ]);
-        w.u32(p.geometry.code() as u32);
+        self.config.params.save(&mut w);
         w.u32(self.config.kind.code() as u32);
         w.bool(self.config.allow_gains_mismatch);
         let t = &self.config.tunables;
@@ -400,18 +427,7 @@ impl Controller {
         w.f64s(self.x_hat_initial.as_slice());
         w.bool(self.initialised);
         w.f64(self.time);
-        let o = &self.outputs;
-        for part in [
-            o.omega_cmd.as_slice(),
-            o.u.as_slice(),
-            o.fa_hat.as_slice(),
-            o.fs_hat.as_slice(),
-            o.x_hat.as_slice(),
-            o.delta.as_slice(),
-            &[o.rho_bar],
-            o.att_cmd.as_slice(),
-            o.x_ref.as_slice(),
-        ] {
+        for part in self.outputs.parts() {
             w.f64s(part);
         }
         w.finish()
@@ -442,24 +458,7 @@ impl Controller {
                 "gains text is not in the canonical form the controller writes",
             ));
         }
-        let mut p = [0.0; 11];
-        r.f64s(&mut p)?;
-        let geometry = Geometry::from_code(r.u32()? as i32)
-            .ok_or(SnapshotError::Invalid("unknown geometry code"))?;
-        let params = PlantParams {
-            m: p[0],
-            g: p[1],
-            ixx: p[2],
-            iyy: p[3],
-            izz: p[4],
-            jr: p[5],
-            b: p[6],
-            d: p[7],
-            l: p[8],
-            omega_max: p[9],
-            tau_motor: p[10],
-            geometry,
-        };
+        let params = PlantParams::restore(&mut r)?;
         let kind = ControllerKind::from_code(r.u32()? as i32)
             .ok_or(SnapshotError::Invalid("unknown controller code"))?;
         let allow_gains_mismatch = r.bool()?;
@@ -497,16 +496,9 @@ impl Controller {
         r.f64s(c.x_hat_initial.as_mut_slice())?;
         c.initialised = r.bool()?;
         c.time = r.f64()?;
-        let o = &mut c.outputs;
-        r.f64s(o.omega_cmd.as_mut_slice())?;
-        r.f64s(o.u.as_mut_slice())?;
-        r.f64s(o.fa_hat.as_mut_slice())?;
-        r.f64s(o.fs_hat.as_mut_slice())?;
-        r.f64s(o.x_hat.as_mut_slice())?;
-        r.f64s(o.delta.as_mut_slice())?;
-        o.rho_bar = r.f64()?;
-        r.f64s(o.att_cmd.as_mut_slice())?;
-        r.f64s(o.x_ref.as_mut_slice())?;
+        for part in c.outputs.parts_mut() {
+            r.f64s(part)?;
+        }
         r.finish()?;
         // What `step` can produce, and nothing else: a re-signed FMUstate could otherwise set a
         // NaN state or command a negative rotor speed (docs/reliability.md, F8).

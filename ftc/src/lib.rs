@@ -19,4 +19,4 @@ pub use controller::{
     Controller, ControllerConfig, ControllerError, ControllerInputs, ControllerOutputs,
 };
 pub use gains::{Gains, GainsError, ObserverDesign};
-pub use tunables::{ControllerKind, Tunables};
+pub use tunables::{ControllerKind, Tunables, Variant};

@@ -40,7 +40,7 @@ impl Geometry {
     }
 
     /// The integer code of the FMU parameter `geometry`.
-    pub fn code(self) -> i32 {
+    pub const fn code(self) -> i32 {
         match self {
             Geometry::Printed => 0,
             Geometry::Star45 => 1,

@@ -10,6 +10,7 @@ use sha2::{Digest, Sha256};
 use std::path::Path;
 
 use crate::geometry::{Geometry, RotorMap};
+use crate::snapshot::{Reader, SnapshotError, Writer};
 
 /// The fastest motor lag the plant integrates: half of the largest RK4 substep, so that
 /// dt / τ ≤ 2, inside RK4's stability interval (−2.78, 0] where its step factor is positive
@@ -55,20 +56,7 @@ pub struct PlantParams {
 
 impl Default for PlantParams {
     fn default() -> Self {
-        Self {
-            m: 1.64,
-            g: 9.81,
-            ixx: 0.044,
-            iyy: 0.044,
-            izz: 0.088,
-            jr: 9e-5,
-            b: 1e-5,
-            d: 3e-7,
-            l: 0.4,
-            omega_max: 800.0,
-            tau_motor: 0.0,
-            geometry: Geometry::Printed,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -154,6 +142,23 @@ pub struct InertiaCoefficients {
 }
 
 impl PlantParams {
+    /// SPEC §2's airframe: the one place the defaults are written (the FMUs' start values are
+    /// read from it).
+    pub const DEFAULT: PlantParams = PlantParams {
+        m: 1.64,
+        g: 9.81,
+        ixx: 0.044,
+        iyy: 0.044,
+        izz: 0.088,
+        jr: 9e-5,
+        b: 1e-5,
+        d: 3e-7,
+        l: 0.4,
+        omega_max: 800.0,
+        tau_motor: 0.0,
+        geometry: Geometry::Printed,
+    };
+
     /// Checks every field; the error names the first field that is out of its domain.
     pub fn validate(&self) -> Result<(), ParamError> {
         let positive: [(&'static str, f64); 9] = [
@@ -286,7 +291,22 @@ impl PlantParams {
                 found: "a string".into(),
             });
         };
-        let slot = match field {
+        *self
+            .number_mut(field)
+            .expect("every name of FIELDS but geometry is a number") = v;
+        Ok(())
+    }
+
+    /// The numeric field `name` (a name of [`FIELDS`] but `geometry`), by its file/FMU name.
+    pub fn number(&self, name: &str) -> Option<f64> {
+        let mut copy = *self;
+        copy.number_mut(name).map(|v| *v)
+    }
+
+    /// The numeric fields by their file/FMU names: the one list that [`PlantParams::set`],
+    /// [`PlantParams::number`] and the snapshot ([`PlantParams::save`]) go through.
+    fn number_mut(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
             "m" => &mut self.m,
             "g" => &mut self.g,
             "Ixx" => &mut self.ixx,
@@ -298,10 +318,40 @@ impl PlantParams {
             "l" => &mut self.l,
             "Omega_max" => &mut self.omega_max,
             "tau_motor" => &mut self.tau_motor,
-            _ => unreachable!("every name of FIELDS is handled"),
-        };
-        *slot = v;
-        Ok(())
+            _ => return None,
+        })
+    }
+
+    /// Appends every field to a snapshot (`crate::snapshot`): the numbers in [`FIELDS`] order,
+    /// then the geometry's code — what the plant's and the controller's snapshots carry.
+    pub fn save(&self, w: &mut Writer) {
+        let mut numbers = [0.0; FIELDS.len() - 1];
+        for (out, name) in numbers
+            .iter_mut()
+            .zip(FIELDS.iter().filter(|f| **f != "geometry"))
+        {
+            *out = self
+                .number(name)
+                .expect("every name of FIELDS but geometry is a number");
+        }
+        w.f64s(&numbers);
+        w.u32(self.geometry.code() as u32);
+    }
+
+    /// Reads what [`PlantParams::save`] wrote (not validated: the caller builds its plant or
+    /// controller from it, which validates).
+    pub fn restore(r: &mut Reader<'_>) -> Result<Self, SnapshotError> {
+        let mut params = Self::DEFAULT;
+        let mut numbers = [0.0; FIELDS.len() - 1];
+        r.f64s(&mut numbers)?;
+        for (name, value) in FIELDS.iter().filter(|f| **f != "geometry").zip(numbers) {
+            *params
+                .number_mut(name)
+                .expect("every name of FIELDS but geometry is a number") = value;
+        }
+        params.geometry = Geometry::from_code(r.u32()? as i32)
+            .ok_or(SnapshotError::Invalid("unknown geometry code"))?;
+        Ok(params)
     }
 
     /// The TOML plant file of these parameters (every field; [`PlantParams::from_toml_str`]
@@ -536,6 +586,50 @@ mod tests {
             .replace("Iyy = 0.044", "Iyy = -0.044");
         let err = PlantParams::from_toml_str(&text).unwrap_err().to_string();
         assert!(err.contains("`Iyy`"), "{err}");
+    }
+
+    #[test]
+    fn the_snapshot_of_the_parameters_is_the_eleven_numbers_then_the_geometry_code() {
+        let p = PlantParams {
+            m: 2.0,
+            tau_motor: 0.02,
+            geometry: Geometry::Coaxial,
+            ..Default::default()
+        };
+        let mut w = Writer::new(*b"TEST", 1);
+        p.save(&mut w);
+        let mut expected = Writer::new(*b"TEST", 1);
+        expected.f64s(&[
+            p.m,
+            p.g,
+            p.ixx,
+            p.iyy,
+            p.izz,
+            p.jr,
+            p.b,
+            p.d,
+            p.l,
+            p.omega_max,
+            p.tau_motor,
+        ]);
+        expected.u32(2);
+        let bytes = w.finish();
+        assert_eq!(
+            bytes,
+            expected.finish(),
+            "the layout the snapshots had before"
+        );
+        let mut r = Reader::new(&bytes, *b"TEST", 1).unwrap();
+        assert_eq!(PlantParams::restore(&mut r).unwrap(), p);
+        for name in FIELDS {
+            let mut q = PlantParams::DEFAULT;
+            if name != "geometry" {
+                q.set(name, FieldValue::Number(0.125)).unwrap();
+                assert_eq!(q.number(name), Some(0.125), "{name}");
+            }
+        }
+        assert_eq!(PlantParams::DEFAULT.number("geometry"), None);
+        assert_eq!(PlantParams::DEFAULT.number("mass"), None);
     }
 
     #[test]

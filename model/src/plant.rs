@@ -9,7 +9,7 @@ use crate::geometry::{self, PerRotor, RotorMap};
 use crate::params::{ParamError, PlantParams};
 use crate::rk4::{self, DT_MAX};
 use crate::snapshot::{Reader, SnapshotError, Writer};
-use crate::{Geometry, ROTORS, STATES};
+use crate::{ROTORS, STATES};
 
 /// Integrated state: the rigid body and the rotor speeds (a state only with a motor lag).
 type Full = SVector<f64, { STATES + ROTORS }>;
@@ -50,6 +50,57 @@ pub struct PlantOutputs {
     pub omega_actual: PerRotor,
     /// Residual rotor speed Ω_d of (45).
     pub omega_d: f64,
+}
+
+impl PlantOutputs {
+    /// How many parts [`PlantOutputs::parts`] has.
+    pub const PARTS: usize = 6;
+
+    /// Part `i` of [`PlantOutputs::parts`], if there is one.
+    #[inline]
+    pub fn part(&self, i: usize) -> Option<&[f64]> {
+        Some(match i {
+            0 => self.y.as_slice(),
+            1 => self.x_true.as_slice(),
+            2 => self.fa_true.as_slice(),
+            3 => self.fs_true.as_slice(),
+            4 => self.omega_actual.as_slice(),
+            5 => core::slice::from_ref(&self.omega_d),
+            _ => return None,
+        })
+    }
+
+    /// Every output, part by part (the field order: y, x_true, fa_true, fs_true,
+    /// omega_actual, omega_d) — the one order every flattening of the outputs uses.
+    pub fn parts(&self) -> [&[f64]; Self::PARTS] {
+        [
+            self.y.as_slice(),
+            self.x_true.as_slice(),
+            self.fa_true.as_slice(),
+            self.fs_true.as_slice(),
+            self.omega_actual.as_slice(),
+            core::slice::from_ref(&self.omega_d),
+        ]
+    }
+
+    /// [`PlantOutputs::parts`], writable.
+    pub fn parts_mut(&mut self) -> [&mut [f64]; Self::PARTS] {
+        [
+            self.y.as_mut_slice(),
+            self.x_true.as_mut_slice(),
+            self.fa_true.as_mut_slice(),
+            self.fs_true.as_mut_slice(),
+            self.omega_actual.as_mut_slice(),
+            core::slice::from_mut(&mut self.omega_d),
+        ]
+    }
+
+    /// Every output is finite.
+    pub fn is_finite(&self) -> bool {
+        self.parts()
+            .iter()
+            .all(|part| part.iter().all(|x| x.is_finite()))
+    }
 }
 
 /// The octorotor with its faults.
@@ -275,21 +326,7 @@ impl Plant {
     /// Saves everything, parameters included, in the pointer-free format of [`crate::snapshot`].
     pub fn save(&self) -> Vec<u8> {
         let mut w = Writer::new(SNAPSHOT_TAG, SNAPSHOT_VERSION);
-        let p = &self.params;
-        w.f64s(&[
-            p.m,
-            p.g,
-            p.ixx,
-            p.iyy,
-            p.izz,
-            p.jr,
-            p.b,
-            p.d,
-            p.l,
-            p.omega_max,
-            p.tau_motor,
-        ]);
-        w.u32(p.geometry.code() as u32);
+        self.params.save(&mut w);
         let f = &self.faults;
         for values in [&f.loe[..], &f.loe_t0, &f.rotor_loe, &f.rotor_loe_t0] {
             w.f64s(values);
@@ -322,24 +359,7 @@ impl Plant {
     /// rejected whole.
     pub fn restore(bytes: &[u8]) -> Result<Self, SnapshotError> {
         let mut r = Reader::new(bytes, SNAPSHOT_TAG, SNAPSHOT_VERSION)?;
-        let mut p = [0.0; 11];
-        r.f64s(&mut p)?;
-        let geometry = Geometry::from_code(r.u32()? as i32)
-            .ok_or(SnapshotError::Invalid("unknown geometry code"))?;
-        let params = PlantParams {
-            m: p[0],
-            g: p[1],
-            ixx: p[2],
-            iyy: p[3],
-            izz: p[4],
-            jr: p[5],
-            b: p[6],
-            d: p[7],
-            l: p[8],
-            omega_max: p[9],
-            tau_motor: p[10],
-            geometry,
-        };
+        let params = PlantParams::restore(&mut r)?;
         let mut f = FaultConfig::default();
         for values in [&mut f.loe[..], &mut f.loe_t0] {
             r.f64s(values)?;
