@@ -1,9 +1,11 @@
 //! # Controller FMU `octorotor_ftc`
 //!
 //! The controllers of the `ftc` crate (`ftc::Controller`: the proposed FTC with observer design
-//! B or A, FTC-I, FTC-II, nominal) as an FMI 2.0 Co-Simulation FMU: measurements (and,
-//! optionally, a reference) in, rotor speed commands and every signal the metrics need out. This
-//! crate is a variable table ([`table`]) and a step function; the mathematics is `ftc`'s.
+//! B or A, FTC-I, FTC-II, nominal) as an FMI 2.0 and FMI 3.0 Co-Simulation FMU (one binary
+//! exports both): measurements (and, optionally, a reference) in, rotor speed commands and
+//! every signal the metrics need out. This crate is a step function on the interface
+//! `fmu_interface::controller` describes (its table, re-exported as [`table`]); the mathematics
+//! is `ftc`'s.
 //!
 //! - **SPEC §9 semantics**: before its first `fmi2DoStep` the FMU outputs the hover speed
 //!   √(m g / (8 b)) on every rotor and zeros elsewhere. `fmi2DoStep(t_k, h)` computes u from
@@ -23,25 +25,27 @@
 //! - No heap allocation in `fmi2DoStep`, `fmi2GetReal` or `fmi2SetReal` (a test counts).
 
 mod parsed_gains;
-pub mod table;
 
 use std::path::PathBuf;
 
 use fmi_core::state::{Reader, Writer};
 use fmi_core::store::Store;
-use fmi_core::{CoSimModel, InstantiationInfo, Interface, Log, ModelError, ModelInfo, StepOutcome};
-use ftc::command_filter::CommandFilter;
+use fmi_core::{CoSimModel, InstantiationInfo, Interface, Log, ModelError, StepOutcome};
+use fmu_interface::controller::{output, output_block};
+use ftc::gains::{Fallback, GainsSource};
 use ftc::{
     Controller, ControllerConfig, ControllerError, ControllerInputs, ControllerKind,
     ControllerOutputs, Gains, Tunables,
 };
 use nalgebra::{SVector, Vector4};
-use octorotor::{Geometry, PlantParams};
+use octorotor::PlantParams;
 
+/// The FMU's variable table and value references (`fmu_interface::controller`).
+pub use fmu_interface::controller as table;
 pub use table::vr;
 
 /// Name of the gains file inside the FMU's `resources/`.
-pub const RESOURCE_GAINS: &str = "gains.toml";
+pub const RESOURCE_GAINS: &str = ftc::gains::RESOURCE_NAME;
 
 /// The controller FMU instance's model.
 pub struct ControllerFmu {
@@ -54,136 +58,74 @@ pub struct ControllerFmu {
     controller: Option<Controller>,
 }
 
-/// Where the gains came from, for messages.
-enum GainsSource {
-    File(String),
-    Resources(PathBuf),
-    Compiled,
-}
+/// Where the gains came from, as the log and the errors say it.
+struct Source<'a>(&'a GainsSource, &'a str);
 
-impl std::fmt::Display for GainsSource {
+impl std::fmt::Display for Source<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            GainsSource::File(name) => write!(f, "gains_file = \"{name}\""),
+        match self.0 {
+            GainsSource::Given(_) => write!(f, "gains_file = \"{}\"", self.1),
             GainsSource::Resources(path) => write!(f, "the bundled gains file {}", path.display()),
-            GainsSource::Compiled => f.write_str("the gains compiled into the binary"),
+            GainsSource::Compiled(_) => f.write_str("the gains compiled into the binary"),
         }
     }
 }
 
 impl ControllerFmu {
-    fn real(&self, vr: u32) -> f64 {
-        self.store
-            .real(vr)
-            .unwrap_or_else(|| panic!("vr {vr} is a stored Real of the table"))
-    }
-
     fn boolean(&self, vr: u32) -> bool {
         self.store
             .boolean(vr)
             .unwrap_or_else(|| panic!("vr {vr} is a stored Boolean of the table"))
     }
 
-    fn integer(&self, vr: u32) -> i32 {
-        self.store
-            .integer(vr)
-            .unwrap_or_else(|| panic!("vr {vr} is a stored Integer of the table"))
-    }
-
     /// The controller code as set.
     pub fn kind(&self) -> Result<ControllerKind, ModelError> {
-        let code = self.integer(vr::CONTROLLER);
-        ControllerKind::from_code(code).ok_or_else(|| {
-            ModelError::invalid(format!(
-                "controller parameter `controller` = {code} is invalid: 0 proposed, \
-                 1 proposed-augmented, 2 ftc1, 3 ftc2, 4 nominal"
-            ))
-        })
+        table::read_kind(&self.store)
     }
 
     /// The plant parameters as set (the controller has no motor model: `tau_motor` = 0).
     pub fn params(&self) -> Result<PlantParams, ModelError> {
-        let code = self.integer(vr::GEOMETRY);
-        let geometry = Geometry::from_code(code).ok_or_else(|| {
-            ModelError::invalid(format!(
-                "plant parameter `geometry` = {code} is invalid: 0 = printed, 1 = star45, 2 = coaxial"
-            ))
-        })?;
-        Ok(PlantParams {
-            m: self.real(vr::M),
-            g: self.real(vr::G),
-            ixx: self.real(vr::IXX),
-            iyy: self.real(vr::IYY),
-            izz: self.real(vr::IZZ),
-            jr: self.real(vr::JR),
-            b: self.real(vr::B),
-            d: self.real(vr::D),
-            l: self.real(vr::L),
-            omega_max: self.real(vr::OMEGA_MAX),
-            tau_motor: 0.0,
-            geometry,
-        })
+        table::read_params(&self.store)
     }
 
     /// The tunables as set.
     pub fn tunables(&self) -> Tunables {
-        Tunables {
-            gamma_scale: self.real(vr::GAMMA_SCALE),
-            sigma_scale: self.real(vr::SIGMA_SCALE),
-            a_f: self.real(vr::A_F),
-            eta_s: self.real(vr::ETA_S),
-            rho_p: self.real(vr::RHO_P),
-            k_rho: self.real(vr::K_RHO),
-            rho_bar_max: self.real(vr::RHO_BAR_MAX),
-            smc_enabled: self.boolean(vr::SMC_ENABLED),
-            kp: self.real(vr::KP),
-            kd: self.real(vr::KD),
-            ki: self.real(vr::KI),
-            attitude_limit: self.real(vr::ATTITUDE_LIMIT),
-            uc_tau: self.real(vr::UC_TAU),
-            filter: CommandFilter {
-                omega: self.real(vr::FILTER_OMEGA),
-                zeta: self.real(vr::FILTER_ZETA),
-            },
-            use_builtin_reference: self.boolean(vr::USE_BUILTIN_REFERENCE),
-        }
+        table::read_tunables(&self.store)
     }
 
-    /// The gains: `gains_file`, else `resources/gains.toml`, else the compiled-in copy.
-    fn load_gains(&self, log: &mut Log) -> Result<(Gains, GainsSource), ModelError> {
-        if !self.gains_file.is_empty() {
-            let source = GainsSource::File(self.gains_file.clone());
-            let path = fmi_core::uri::path_or_file_uri(&self.gains_file)
-                .ok_or_else(|| ModelError::invalid(format!("{source}: not a local file: URI")))?;
-            let gains = ftc::gains::read_file(&path)
-                .and_then(|text| parsed_gains::parse(&text).map_err(|e| e.in_file(&path)))
-                .map_err(|e| ModelError::invalid(format!("{source}: {e}")))?;
-            return Ok((gains, source));
-        }
-        let Some(dir) = &self.resource_dir else {
-            log.warning(format_args!(
+    /// The gains: `gains_file`, else `resources/gains.toml`, else the compiled-in copy (the one
+    /// rule, `ftc::gains::locate`), parsed once per process per text; the source, as messages
+    /// name it.
+    fn load_gains(&self, log: &mut Log) -> Result<(Gains, String), ModelError> {
+        let given = match self.gains_file.as_str() {
+            "" => None,
+            text => Some(fmi_core::uri::path_or_file_uri(text).ok_or_else(|| {
+                ModelError::invalid(format!("gains_file = \"{text}\": not a local file: URI"))
+            })?),
+        };
+        let located = ftc::gains::locate(
+            given.as_deref(),
+            self.resource_dir.as_deref(),
+            parsed_gains::parse,
+        );
+        let (gains, source) = located.map_err(|failed| {
+            let (source, e) = *failed;
+            ModelError::invalid(format!("{}: {e}", Source(&source, &self.gains_file)))
+        })?;
+        match &source {
+            GainsSource::Compiled(Fallback::NoResources) => log.warning(format_args!(
                 "no file: fmuResourceLocation was given; using the gains compiled into the \
                  binary (the same file as resources/{RESOURCE_GAINS})"
-            ));
-            return Ok((parsed_gains::bundled(), GainsSource::Compiled));
-        };
-        let path = dir.join(RESOURCE_GAINS);
-        match ftc::gains::read_file(&path) {
-            // A shipped file that reads but does not parse is an error, not a silent fallback.
-            Ok(text) => {
-                let source = GainsSource::Resources(path);
-                let gains = parsed_gains::parse(&text)
-                    .map_err(|e| ModelError::invalid(format!("{source}: {e}")))?;
-                Ok((gains, source))
-            }
-            Err(e) => {
+            )),
+            GainsSource::Compiled(Fallback::Unreadable { path, error }) => {
                 log.warning(format_args!(
-                    "cannot read {}: {e}; using the gains compiled into the binary",
+                    "cannot read {}: {error}; using the gains compiled into the binary",
                     path.display()
-                ));
-                Ok((parsed_gains::bundled(), GainsSource::Compiled))
+                ))
             }
+            _ => {}
         }
+        Ok((gains, Source(&source, &self.gains_file).to_string()))
     }
 
     fn inputs(&self) -> ControllerInputs {
@@ -194,45 +136,9 @@ impl ControllerFmu {
     }
 }
 
-/// The output with value reference `vr`, if it is one.
-#[inline]
-fn output(o: &ControllerOutputs, vr: u32) -> Option<f64> {
-    output_block(o, vr - vr % 100)?
-        .get((vr % 100) as usize)
-        .copied()
-}
-
-/// The outputs of one value-reference group (`100 · group`), as a slice indexed by `vr % 100`.
-#[inline]
-fn output_block(o: &ControllerOutputs, group: u32) -> Option<&[f64]> {
-    match group {
-        vr::OMEGA_CMD => Some(o.omega_cmd.as_slice()),
-        vr::U => Some(o.u.as_slice()),
-        vr::FA_HAT => Some(o.fa_hat.as_slice()),
-        vr::FS_HAT => Some(o.fs_hat.as_slice()),
-        vr::X_HAT => Some(o.x_hat.as_slice()),
-        vr::DELTA => Some(o.delta.as_slice()),
-        vr::RHO_BAR => Some(std::slice::from_ref(&o.rho_bar)),
-        vr::ATT_CMD => Some(o.att_cmd.as_slice()),
-        vr::X_REF => Some(o.x_ref.as_slice()),
-        _ => None,
-    }
-}
-
-/// The model information of the modelDescription.xml (both standards).
-pub const INFO: ModelInfo = ModelInfo::new("octorotor_ftc", "OctorotorFtc")
-    .description(
-        "Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation \
-             observer, linear feedback, fault compensation, adaptive integral sliding mode and \
-             control allocation; also FTC-I, FTC-II and a nominal controller",
-    )
-    .author("octoftc")
-    .version(env!("CARGO_PKG_VERSION"))
-    .default_experiment(0.0, 25.0, 0.001);
-
 impl CoSimModel for ControllerFmu {
     fn interface(_: &InstantiationInfo) -> Result<&'static Interface, ModelError> {
-        Ok(Interface::compiled(&INFO, &table::VARIABLES)?)
+        Ok(Interface::compiled(&table::INFO, &table::VARIABLES)?)
     }
 
     fn new(info: &InstantiationInfo, _: &'static Interface) -> Result<Self, ModelError> {

@@ -30,13 +30,6 @@ pub(crate) fn parse(text: &str) -> Result<Gains, GainsError> {
     Ok(gains)
 }
 
-/// The gains compiled into the binary (`ftc::Gains::bundled()`, the committed default file),
-/// through the same per-process cache: an instance without a readable resources folder pays
-/// the parse once per process, like one with it.
-pub(crate) fn bundled() -> Gains {
-    parse(ftc::gains::DEFAULT_GAINS_TOML).unwrap_or_else(|_| Gains::bundled())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -61,7 +54,9 @@ mod tests {
 
     #[test]
     fn the_compiled_in_gains_come_from_the_cache_as_the_bundled_ones() {
-        assert_eq!(bundled(), Gains::bundled());
+        // `ftc::gains::locate` parses the compiled-in text with the parser it is given.
+        let (gains, _) = ftc::gains::locate(None, None, parse).unwrap();
+        assert_eq!(gains, Gains::bundled());
         let text = ftc::gains::DEFAULT_GAINS_TOML;
         assert!(PARSED.lock().unwrap().iter().any(|(t, _)| t == text));
     }

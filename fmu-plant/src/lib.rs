@@ -1,11 +1,12 @@
 //! # Plant FMU `octorotor_plant`
 //!
-//! The octorotor of SPEC §2 (`octorotor::Plant`) as an FMI 2.0 Co-Simulation FMU: rotor speeds
-//! in, measurements (with sensor faults and noise) and the true signals out, every physical
-//! constant, the initial state and every fault a parameter. This crate is a variable table
-//! ([`table`]) and a step function; the mathematics is the `octorotor` crate's.
+//! The octorotor of SPEC §2 (`octorotor::Plant`) as an FMI 2.0 and FMI 3.0 Co-Simulation FMU
+//! (one binary exports both): rotor speeds in, measurements (with sensor faults and noise) and
+//! the true signals out, every physical constant, the initial state and every fault a
+//! parameter. This crate is a step function on the interface `fmu_interface::plant` describes
+//! (its table, re-exported as [`table`]); the mathematics is the `octorotor` crate's.
 //!
-//! - **Time base**: `fmi2DoStep(t_k, h)` calls `Plant::step(t_k, h)` with the master's
+//! - **Time base**: `fmi2DoStep(t_k, h)` (`fmi3DoStep`) calls `Plant::step(t_k, h)` with the master's
 //!   communication point (the layer has checked it against the FMU's own time, SPEC §9), which
 //!   is what the native loop does with t_k = k h.
 //! - **No direct feed-through**: `Omega[i]` is stored when set and applied at the start of the
@@ -20,19 +21,19 @@
 //!   snapshot (`Plant::save`), so a restored instance continues bit for bit.
 //! - No heap allocation in `fmi2DoStep`, `fmi2GetReal` or `fmi2SetReal` (a test counts).
 
-pub mod table;
-
 use fmi_core::state::{Reader, Writer};
 use fmi_core::store::Store;
 use fmi_core::{
-    Causality, CoSimModel, Experiment, InstantiationInfo, Interface, Log, ModelError, ModelInfo,
-    StepOutcome,
+    Causality, CoSimModel, Experiment, InstantiationInfo, Interface, Log, ModelError, StepOutcome,
 };
+use fmu_interface::plant::{output, output_block};
 use octorotor::dynamics::State;
 use octorotor::geometry::PerRotor;
 use octorotor::plant::PlantError;
-use octorotor::{FaultConfig, Geometry, Plant, PlantOutputs, PlantParams};
+use octorotor::{FaultConfig, Plant, PlantOutputs, PlantParams};
 
+/// The FMU's variable table and value references (`fmu_interface::plant`).
+pub use fmu_interface::plant as table;
 pub use table::vr;
 
 /// The plant FMU instance's model.
@@ -48,72 +49,19 @@ pub struct PlantFmu {
 }
 
 impl PlantFmu {
-    fn real(&self, vr: u32) -> f64 {
-        self.store
-            .real(vr)
-            .unwrap_or_else(|| panic!("vr {vr} is a stored Real of the table"))
-    }
-
-    fn integer(&self, vr: u32) -> i32 {
-        self.store
-            .integer(vr)
-            .unwrap_or_else(|| panic!("vr {vr} is a stored Integer of the table"))
-    }
-
     /// The physical parameters as set.
     pub fn params(&self) -> Result<PlantParams, ModelError> {
-        let code = self.integer(vr::GEOMETRY);
-        let geometry = Geometry::from_code(code).ok_or_else(|| {
-            ModelError::invalid(format!(
-                "plant parameter `geometry` = {code} is invalid: 0 = printed, 1 = star45, 2 = coaxial"
-            ))
-        })?;
-        Ok(PlantParams {
-            m: self.real(vr::M),
-            g: self.real(vr::G),
-            ixx: self.real(vr::IXX),
-            iyy: self.real(vr::IYY),
-            izz: self.real(vr::IZZ),
-            jr: self.real(vr::JR),
-            b: self.real(vr::B),
-            d: self.real(vr::D),
-            l: self.real(vr::L),
-            omega_max: self.real(vr::OMEGA_MAX),
-            tau_motor: self.real(vr::TAU_MOTOR),
-            geometry,
-        })
+        table::read_params(&self.store)
     }
 
     /// The faults and disturbances as set.
     pub fn faults(&self) -> Result<FaultConfig, ModelError> {
-        let s = &self.store;
-        let seed = self.integer(vr::NOISE_SEED);
-        let noise_seed = u64::try_from(seed).map_err(|_| {
-            ModelError::invalid(format!(
-                "fault parameter `noise_seed` = {seed} is invalid: must be >= 0"
-            ))
-        })?;
-        Ok(FaultConfig {
-            loe: s.reals(vr::LOE),
-            loe_t0: s.reals(vr::LOE_T0),
-            rotor_loe: s.reals(vr::ROTOR_LOE),
-            rotor_loe_t0: s.reals(vr::ROTOR_LOE_T0),
-            sensor_bias: s.reals(vr::SENSOR_BIAS),
-            sensor_sine_amp: s.reals(vr::SENSOR_SINE_AMP),
-            sensor_sine_freq: s.reals(vr::SENSOR_SINE_FREQ),
-            sensor_drift: s.reals(vr::SENSOR_DRIFT),
-            sensor_t0: s.reals(vr::SENSOR_T0),
-            noise_std: s.reals(vr::NOISE_STD),
-            noise_seed,
-            wind: s.reals(vr::WIND),
-            gust_std: s.reals(vr::GUST_STD),
-            gust_tau: self.real(vr::GUST_TAU),
-        })
+        table::read_faults(&self.store)
     }
 
     /// The initial state `x0[1..12]`.
     pub fn x0(&self) -> State {
-        State::from(self.store.reals::<12>(vr::X0))
+        table::read_x0(&self.store)
     }
 
     /// A plant from the parameters as set, at the start time. Every validation error names the
@@ -145,55 +93,9 @@ fn non_finite_output(o: &PlantOutputs) -> Option<(&'static str, f64)> {
         })
 }
 
-/// The output with value reference `vr`, if it is one.
-/// Every Real output is finite (every one is a field of `PlantOutputs`; the table has no locals).
-fn finite(o: &PlantOutputs) -> bool {
-    [
-        o.y.as_slice(),
-        o.x_true.as_slice(),
-        o.fa_true.as_slice(),
-        o.fs_true.as_slice(),
-        o.omega_actual.as_slice(),
-        &[o.omega_d],
-    ]
-    .iter()
-    .all(|part| part.iter().all(|x| x.is_finite()))
-}
-
-#[inline]
-fn output(o: &PlantOutputs, vr: u32) -> Option<f64> {
-    output_block(o, vr - vr % 100)?
-        .get((vr % 100) as usize)
-        .copied()
-}
-
-/// The outputs of one value-reference group (`100 · group`), as a slice indexed by `vr % 100`.
-#[inline]
-fn output_block(o: &PlantOutputs, group: u32) -> Option<&[f64]> {
-    match group {
-        vr::Y => Some(o.y.as_slice()),
-        vr::X_TRUE => Some(o.x_true.as_slice()),
-        vr::FA_TRUE => Some(o.fa_true.as_slice()),
-        vr::FS_TRUE => Some(o.fs_true.as_slice()),
-        vr::OMEGA_ACTUAL => Some(o.omega_actual.as_slice()),
-        vr::OMEGA_D => Some(std::slice::from_ref(&o.omega_d)),
-        _ => None,
-    }
-}
-
-/// The model information of the modelDescription.xml (both standards).
-pub const INFO: ModelInfo = ModelInfo::new("octorotor_plant", "OctorotorPlant")
-    .description(
-        "Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts \
-             (SPEC §2): rotor speeds in, measurements and the true signals out",
-    )
-    .author("octoftc")
-    .version(env!("CARGO_PKG_VERSION"))
-    .default_experiment(0.0, 25.0, 0.001);
-
 impl CoSimModel for PlantFmu {
     fn interface(_: &InstantiationInfo) -> Result<&'static Interface, ModelError> {
-        Ok(Interface::compiled(&INFO, &table::VARIABLES)?)
+        Ok(Interface::compiled(&table::INFO, &table::VARIABLES)?)
     }
 
     fn new(_info: &InstantiationInfo, _: &'static Interface) -> Result<Self, ModelError> {
@@ -312,7 +214,7 @@ impl CoSimModel for PlantFmu {
             let outputs = plant.outputs();
             // The cheap check every step; the search by name only when it fails (walking the
             // variable table every step cost ~2 000 instructions, docs/performance.md).
-            match (!finite(&outputs)).then(|| non_finite_output(&outputs)).flatten() {
+            match (!outputs.is_finite()).then(|| non_finite_output(&outputs)).flatten() {
                 Some((name, x)) => Err(ModelError::discard(format!(
                     "the output `{name}` would be {x} at t = {}: the sensor faults or the state are \
                      beyond what f64 represents",
@@ -335,7 +237,7 @@ impl CoSimModel for PlantFmu {
 
     fn outputs_finite(&self) -> Option<bool> {
         self.plant.as_ref()?;
-        Some(finite(&self.outputs))
+        Some(self.outputs.is_finite())
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {

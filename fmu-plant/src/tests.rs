@@ -341,7 +341,7 @@ fn the_fast_finite_check_sees_a_non_finite_value_in_every_output() {
             let mut v = values.clone();
             v[i] = bad;
             let outputs = fmu_names::plant_outputs_from_values(&v).unwrap();
-            assert!(!finite(&outputs), "output {i} = {bad} not seen");
+            assert!(!outputs.is_finite(), "output {i} = {bad} not seen");
         }
     }
 }

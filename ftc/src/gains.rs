@@ -10,7 +10,7 @@
 //! partial file.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{DMatrix, SMatrix};
 use octorotor::PlantParams;
@@ -689,5 +689,65 @@ impl Gains {
     /// The committed default gains (the controller FMU bundles the same file in `resources/`).
     pub fn bundled() -> Self {
         Self::from_toml_str(DEFAULT_GAINS_TOML).expect("the committed default gains file is valid")
+    }
+}
+
+/// The name of the gains file inside a controller FMU's `resources/` (the packaged copy of
+/// [`DEFAULT_GAINS_PATH`]).
+pub const RESOURCE_NAME: &str = "gains.toml";
+
+/// Where a controller's gains came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GainsSource {
+    /// The file a user named (the FMU's `gains_file`, the runner's `--gains`).
+    Given(PathBuf),
+    /// `resources/gains.toml` of the controller FMU.
+    Resources(PathBuf),
+    /// The gains compiled into the binary ([`DEFAULT_GAINS_TOML`]), and why.
+    Compiled(Fallback),
+}
+
+/// Why the compiled-in gains were used.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Fallback {
+    /// No resources directory was known.
+    NoResources,
+    /// `resources/gains.toml` could not be read (absent, not a regular file, too large).
+    Unreadable { path: PathBuf, error: GainsError },
+}
+
+/// The gains a controller runs with, and where they came from — the one rule, for the
+/// controller FMU and for a master that needs what the FMU runs with (the runner's metrics
+/// take the gains' envelope): the file `given` if there is one; else `<resource_dir>/gains.toml`
+/// (the FMU's bundled file); else the gains compiled into the binary, the same file. A given or
+/// bundled file that reads but does not parse is an error, not a silent fallback; the error
+/// comes with the source it is of (boxed: errors are rare, the result is large). `parse` is the parser (the FMU passes its per-process cache
+/// of [`Gains::from_toml_str`]).
+pub fn locate(
+    given: Option<&Path>,
+    resource_dir: Option<&Path>,
+    parse: impl Fn(&str) -> Result<Gains, GainsError>,
+) -> Result<(Gains, GainsSource), Box<(GainsSource, GainsError)>> {
+    if let Some(path) = given {
+        let source = GainsSource::Given(path.to_owned());
+        return match read_file(path).and_then(|text| parse(&text).map_err(|e| e.in_file(path))) {
+            Ok(gains) => Ok((gains, source)),
+            Err(e) => Err(Box::new((source, e))),
+        };
+    }
+    let compiled = |why| {
+        let gains = parse(DEFAULT_GAINS_TOML).unwrap_or_else(|_| Gains::bundled());
+        Ok((gains, GainsSource::Compiled(why)))
+    };
+    let Some(dir) = resource_dir else {
+        return compiled(Fallback::NoResources);
+    };
+    let path = dir.join(RESOURCE_NAME);
+    match read_file(&path) {
+        Ok(text) => match parse(&text) {
+            Ok(gains) => Ok((gains, GainsSource::Resources(path))),
+            Err(e) => Err(Box::new((GainsSource::Resources(path), e))),
+        },
+        Err(error) => compiled(Fallback::Unreadable { path, error }),
     }
 }

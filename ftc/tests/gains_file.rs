@@ -202,3 +202,43 @@ fn only_regular_files_of_bounded_size_are_read() {
     std::fs::write(&fine, vec![b'#'; MAX_FILE_BYTES as usize]).unwrap();
     assert_eq!(read_file(&fine).unwrap().len(), MAX_FILE_BYTES as usize);
 }
+
+#[test]
+fn the_gains_a_controller_runs_with_come_from_the_given_file_the_resources_or_the_binary() {
+    use ftc::gains::{DEFAULT_GAINS_TOML, Fallback, GainsSource, RESOURCE_NAME, locate};
+    let dir = tempfile::tempdir().unwrap();
+    let parse = ftc::Gains::from_toml_str;
+    // No resources: the compiled-in copy, saying why.
+    let (g, s) = locate(None, None, parse).unwrap();
+    assert_eq!(
+        (g, s),
+        (
+            ftc::Gains::bundled(),
+            GainsSource::Compiled(Fallback::NoResources)
+        )
+    );
+    // Resources without the file: the compiled-in copy, naming the file it could not read.
+    let (_, s) = locate(None, Some(dir.path()), parse).unwrap();
+    assert!(
+        matches!(&s, GainsSource::Compiled(Fallback::Unreadable { path, .. }) if path.ends_with(RESOURCE_NAME)),
+        "{s:?}"
+    );
+    // The bundled file: used; broken: an error of that source, not a fallback.
+    let bundled = dir.path().join(RESOURCE_NAME);
+    std::fs::write(&bundled, DEFAULT_GAINS_TOML).unwrap();
+    let (_, s) = locate(None, Some(dir.path()), parse).unwrap();
+    assert_eq!(s, GainsSource::Resources(bundled.clone()));
+    std::fs::write(&bundled, "format_version = 9\n").unwrap();
+    let (s, e) = *locate(None, Some(dir.path()), parse).unwrap_err();
+    assert_eq!(s, GainsSource::Resources(bundled.clone()));
+    assert!(e.to_string().contains("format version 9"), "{e}");
+    // A given file wins over the resources, and its errors name it.
+    let given = dir.path().join("mine.toml");
+    std::fs::write(&given, DEFAULT_GAINS_TOML).unwrap();
+    let (_, s) = locate(Some(&given), Some(dir.path()), parse).unwrap();
+    assert_eq!(s, GainsSource::Given(given.clone()));
+    let missing = dir.path().join("absent.toml");
+    let (s, e) = *locate(Some(&missing), None, parse).unwrap_err();
+    assert_eq!(s, GainsSource::Given(missing));
+    assert!(e.to_string().contains("absent.toml"), "{e}");
+}

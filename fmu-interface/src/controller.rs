@@ -1,11 +1,37 @@
-//! The controller FMU's variable table (issue 3, item 5; SPEC §4–§6, §9).
+//! The controller FMU `octorotor_ftc`'s interface (SPEC §4–§6, §9): its variable table, the
+//! order its outputs are recorded in, and its parameters — what the FMU, the native loop's
+//! reference (`sim::fmu_names`), the runner and the XML all read.
 //!
 //! Value references are `100 · group + index`, as in the plant FMU. The plant parameters the
 //! controller needs carry the plant FMU's names; the tunables carry the names that
 //! `ftc::Tunables::validate` reports, so an error message names the FMU variable.
 
 use fmi_core::blocks::{block, concat, total_len, vr_range, with_units};
-use fmi_core::{Variable, indexed_names};
+use fmi_core::store::Store;
+use fmi_core::{ModelError, ModelInfo, Variable, indexed_names};
+use ftc::command_filter::CommandFilter;
+use ftc::inner::InnerState;
+use ftc::{ControllerKind, ControllerOutputs, Tunables};
+use nalgebra::{Vector2, Vector4};
+use octorotor::PlantParams;
+use octorotor::geometry::PerRotor;
+
+use crate::labels::{
+    INNER_UNITS, INPUT_UNITS, STATE_UNITS, labels, per_axis4, per_channel, per_inner_state,
+    per_state,
+};
+use crate::{Block, LengthError, ParameterValue, block_len, physical};
+
+/// The model information of both standards' modelDescription.xml.
+pub const INFO: ModelInfo = ModelInfo::new("octorotor_ftc", "OctorotorFtc")
+    .description(
+        "Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation \
+         observer, linear feedback, fault compensation, adaptive integral sliding mode and \
+         control allocation; also FTC-I, FTC-II and a nominal controller",
+    )
+    .author("octoftc")
+    .version(env!("CARGO_PKG_VERSION"))
+    .default_experiment(0.0, 25.0, 0.001);
 
 /// Value references: the first element of each group.
 pub mod vr {
@@ -52,50 +78,6 @@ pub mod vr {
     pub const FILTER_OMEGA: u32 = 6200;
     pub const FILTER_ZETA: u32 = 6300;
 }
-
-macro_rules! labels {
-    ($pre:literal, $post:literal; $($label:literal)+) => {
-        [$(concat!($pre, $label, $post)),+]
-    };
-}
-
-/// Measured channels, in the plant's order x y z φ θ ψ ẋ ẏ ż p q r.
-macro_rules! per_state {
-    ($pre:literal, $post:literal) => {
-        labels!($pre, $post; "x position" "y position" "altitude z" "roll angle φ"
-            "pitch angle θ" "yaw angle ψ" "velocity ẋ" "velocity ẏ" "vertical velocity ż"
-            "roll rate p" "pitch rate q" "yaw rate r")
-    };
-}
-
-/// The inner-loop state x_p = [z, φ, θ, ψ, ż, p, q, r].
-macro_rules! per_inner_state {
-    ($pre:literal, $post:literal) => {
-        labels!($pre, $post; "altitude z" "roll angle φ" "pitch angle θ" "yaw angle ψ"
-            "vertical velocity ż" "roll rate p" "pitch rate q" "yaw rate r")
-    };
-}
-
-/// The inner-loop input u_p = [u_z, τφ, τθ, τψ].
-macro_rules! per_input {
-    ($pre:literal, $post:literal) => {
-        labels!($pre, $post; "u_z = τz/m − g" "the roll torque τφ" "the pitch torque τθ"
-            "the yaw torque τψ")
-    };
-}
-
-/// The four channels z, φ, θ, ψ of the sliding variable and of the sensor faults.
-macro_rules! per_axis {
-    ($pre:literal, $post:literal) => {
-        labels!($pre, $post; "z" "φ" "θ" "ψ")
-    };
-}
-
-const STATE_UNITS: [&str; 12] = [
-    "m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s",
-];
-const INNER_UNITS: [&str; 8] = ["m", "rad", "rad", "rad", "m/s", "rad/s", "rad/s", "rad/s"];
-const INPUT_UNITS: [&str; 4] = ["m/s2", "N.m", "N.m", "N.m"];
 
 /// Outputs change only inside fmi2DoStep (SPEC §9: u is computed from the y held before the
 /// step), so none depends directly on an input: the one-step delay that keeps a master from
@@ -157,7 +139,7 @@ const U: [Variable; 4] = with_units(
         OUTPUT,
         vr::U,
         indexed_names!("u"; 1 2 3 4),
-        per_input!(
+        per_channel!(
             "Commanded ",
             " of u_p (proposed law: u_ff − F (x̂_p − x_r) − f̂_a + u_n)"
         ),
@@ -170,7 +152,7 @@ const FA_HAT: [Variable; 4] = with_units(
         OUTPUT,
         vr::FA_HAT,
         indexed_names!("fa_hat"; 1 2 3 4),
-        per_input!(
+        per_channel!(
             "Estimated actuator fault on ",
             " (0 for ftc1 and nominal, which have no estimator)"
         ),
@@ -183,7 +165,7 @@ const FS_HAT: [Variable; 4] = with_units(
         OUTPUT,
         vr::FS_HAT,
         indexed_names!("fs_hat"; 1 2 3 4),
-        per_axis!(
+        per_axis4!(
             "Estimated sensor fault on the measured ",
             " (the position and angle sensors; the rate sensors are taken as healthy, D4)"
         ),
@@ -208,7 +190,7 @@ const DELTA: [Variable; 4] = block(
     OUTPUT,
     vr::DELTA,
     indexed_names!("delta"; 1 2 3 4),
-    per_axis!(
+    per_axis4!(
         "Sliding variable δ of (32) on channel ",
         " (units of B_τ⁻¹ times a velocity; ftc1: its sliding variable s, in the channel's rate unit)"
     ),
@@ -241,10 +223,10 @@ const X_REF: [Variable; 8] = with_units(
 
 const SWITCHES: [Variable; 5] = [
     Variable::integer("controller", vr::CONTROLLER)
-        .parameter(0.0)
+        .parameter(ControllerKind::Proposed.code() as f64)
         .min(0.0)
-        .max(4.0)
-        .describe("Controller: 0 proposed (observer design B, partitioned), 1 proposed-augmented (observer design A), 2 ftc1, 3 ftc2, 4 nominal"),
+        .max(ControllerKind::MAX_CODE as f64)
+        .describe(ControllerKind::FMU_DESCRIPTION),
     Variable::string("gains_file", vr::GAINS_FILE)
         .parameter_str("")
         .describe("Gains file (TOML, SPEC §5), a path or a file: URI; empty = the FMU's resources/gains.toml (falling back to the same gains compiled into the binary when the resources cannot be read)"),
@@ -252,166 +234,98 @@ const SWITCHES: [Variable; 5] = [
         .parameter(0.0)
         .describe("Accept a gains file made for other plant parameters (its plant hash differs); logged as uncertified"),
     Variable::boolean("use_builtin_reference", vr::USE_BUILTIN_REFERENCE)
-        .parameter(1.0)
+        .parameter(T.use_builtin_reference as u8 as f64)
         .describe("Track the SPEC §8 reference trajectory instead of the ref inputs, so the FMU runs with nothing connected to ref"),
     Variable::boolean("smc_enabled", vr::SMC_ENABLED)
-        .parameter(1.0)
+        .parameter(T.smc_enabled as u8 as f64)
         .describe("Apply the sliding-mode term u_n of the proposed law (off: measure what it contributes)"),
 ];
 
 /// The plant parameters the controller needs (allocation, hover, the design model), under the
-/// plant FMU's names. They must match the gains file's plant unless allow_gains_mismatch.
-const PHYSICAL: [Variable; 11] = [
-    FIXED
-        .named("m", vr::M)
-        .start_num(1.64)
-        .unit("kg")
-        .min(0.0)
-        .describe("Mass, as the plant's (must be > 0)"),
-    FIXED
-        .named("g", vr::G)
-        .start_num(9.81)
-        .unit("m/s2")
-        .min(0.0)
-        .describe("Gravitational acceleration, as the plant's"),
-    FIXED
-        .named("Ixx", vr::IXX)
-        .start_num(0.044)
-        .unit("kg.m2")
-        .min(0.0)
-        .nominal(0.044)
-        .describe("Roll moment of inertia, as the plant's"),
-    FIXED
-        .named("Iyy", vr::IYY)
-        .start_num(0.044)
-        .unit("kg.m2")
-        .min(0.0)
-        .nominal(0.044)
-        .describe("Pitch moment of inertia, as the plant's"),
-    FIXED
-        .named("Izz", vr::IZZ)
-        .start_num(0.088)
-        .unit("kg.m2")
-        .min(0.0)
-        .nominal(0.088)
-        .describe("Yaw moment of inertia, as the plant's"),
-    FIXED
-        .named("Jr", vr::JR)
-        .start_num(9e-5)
-        .unit("kg.m2")
-        .min(0.0)
-        .nominal(9e-5)
-        .describe("Rotor moment of inertia (the gyroscopic term M_p ζ), as the plant's"),
-    FIXED
-        .named("b", vr::B)
-        .start_num(1e-5)
-        .unit("N.s2")
-        .min(0.0)
-        .nominal(1e-5)
-        .describe("Thrust coefficient, as the plant's"),
-    FIXED
-        .named("d", vr::D)
-        .start_num(3e-7)
-        .unit("N.m.s2")
-        .min(0.0)
-        .nominal(3e-7)
-        .describe("Drag coefficient, as the plant's"),
-    FIXED
-        .named("l", vr::L)
-        .start_num(0.4)
-        .unit("m")
-        .min(0.0)
-        .describe("Arm length, as the plant's"),
-    FIXED
-        .named("Omega_max", vr::OMEGA_MAX)
-        .start_num(800.0)
-        .unit("rad/s")
-        .min(0.0)
-        .nominal(800.0)
-        .describe("Largest rotor speed: the allocation clamps to [0, Omega_max]"),
-    Variable::integer("geometry", vr::GEOMETRY)
-        .parameter(0.0)
-        .min(0.0)
-        .max(2.0)
-        .describe("Rotor map of the allocation: 0 = B_Ω as printed in (49), 1 = the true 45° star, 2 = coaxial X8"),
-];
+/// plant FMU's names (the rows of `physical`). They must match the gains file's plant unless
+/// allow_gains_mismatch.
+const PHYSICAL: [Variable; physical::CONTROLLER_COUNT] = physical::block(vr::M, true);
+
+/// The defaults of the tunables (`ftc::Tunables::DEFAULT`): the table's start values.
+const T: Tunables = Tunables::DEFAULT;
 
 /// The tunable scalars of SPEC §4–§6 (`ftc::Tunables`); fixed during a run.
 const TUNABLES: [Variable; 14] = [
     FIXED
         .named("gamma_scale", vr::GAMMA_SCALE)
-        .start_num(1.0)
+        .start_num(T.gamma_scale)
         .min(0.0)
         .describe("Multiplies the gains file's Γ (1 = as designed; otherwise logged as uncertified)"),
     FIXED
         .named("sigma_scale", vr::SIGMA_SCALE)
-        .start_num(1.0)
+        .start_num(T.sigma_scale)
         .min(0.0)
         .describe("Multiplies the gains file's Σ (1 = as designed; otherwise logged as uncertified)"),
     FIXED
         .named("a_f", vr::A_F)
-        .start_num(10.0)
+        .start_num(T.a_f)
         .unit("1/s")
         .min(0.0)
         .describe("Pole a_f of the output filter A_f = a_f I4 (SPEC §4); the gains are certified only at the gains file's value"),
     FIXED
         .named("eta_s", vr::ETA_S)
-        .start_num(0.3)
+        .start_num(T.eta_s)
         .min(0.0)
         .describe("Reaching margin η_s of the sliding gain ρ (34)"),
     FIXED
         .named("rho_p", vr::RHO_P)
-        .start_num(0.05)
+        .start_num(T.rho_p)
         .min(0.0)
         .describe("Boundary-layer width ρ_p of u_n = −ρ δ / (‖δ‖ + ρ_p), (43) (must be > 0)"),
     FIXED
         .named("k_rho", vr::K_RHO)
-        .start_num(0.5)
+        .start_num(T.k_rho)
         .min(0.0)
         .describe("Adaptation rate k_ρ of ρ̄ (34)"),
     FIXED
         .named("rho_bar_max", vr::RHO_BAR_MAX)
-        .start_num(20.0)
+        .start_num(T.rho_bar_max)
         .min(0.0)
         .describe("Cap on ρ̄ (D15)"),
     FIXED
         .named("kp", vr::KP)
-        .start_num(1.2)
+        .start_num(T.kp)
         .unit("1/s2")
         .min(0.0)
         .describe("Outer-loop PID proportional gain on x and y (SPEC §6)"),
     FIXED
         .named("kd", vr::KD)
-        .start_num(1.8)
+        .start_num(T.kd)
         .unit("1/s")
         .min(0.0)
         .describe("Outer-loop PID derivative gain on x and y"),
     FIXED
         .named("ki", vr::KI)
-        .start_num(0.15)
+        .start_num(T.ki)
         .unit("1/s3")
         .min(0.0)
         .describe("Outer-loop PID integral gain on x and y"),
     FIXED
         .named("attitude_limit", vr::ATTITUDE_LIMIT)
-        .start_num(0.35)
+        .start_num(T.attitude_limit)
         .unit("rad")
         .min(0.0)
         .describe("Largest outer-loop attitude command |φ_r|, |θ_r| (must be > 0)"),
     FIXED
         .named("uc_tau", vr::UC_TAU)
+        .start_num(T.uc_tau)
         .unit("s")
         .min(0.0)
         .describe("Time constant of the first-order low-pass on u_c = −f̂_a; 0 = off (SPEC §4)"),
     FIXED
         .named("filter_omega", vr::FILTER_OMEGA)
-        .start_num(15.0)
+        .start_num(T.filter.omega)
         .unit("rad/s")
         .min(0.0)
         .describe("Natural frequency of the second-order command filter on every reference (SPEC §6)"),
     FIXED
         .named("filter_zeta", vr::FILTER_ZETA)
-        .start_num(1.0)
+        .start_num(T.filter.zeta)
         .min(0.0)
         .describe("Damping ratio of the command filter (must be > 0)"),
 ];
@@ -429,3 +343,168 @@ pub static VARIABLES: [Variable; LEN] = concat(BLOCKS);
 
 /// Value references of the measured inputs, for tests and hosts.
 pub const Y_VRS: [u32; 12] = vr_range(vr::Y);
+
+// ---- outputs ---------------------------------------------------------------------------------
+
+/// The outputs, in the order a sample records them: one block per part of `ControllerOutputs`
+/// (`ControllerOutputs::parts`, whose count ties the two at compile time).
+pub const OUTPUTS: [Block; ControllerOutputs::PARTS] = [
+    Block::new("Omega_cmd", vr::OMEGA_CMD, 8),
+    Block::new("u", vr::U, 4),
+    Block::new("fa_hat", vr::FA_HAT, 4),
+    Block::new("fs_hat", vr::FS_HAT, 4),
+    Block::new("x_hat", vr::X_HAT, 8),
+    Block::new("delta", vr::DELTA, 4),
+    Block::new("rho_bar", vr::RHO_BAR, 1),
+    Block::new("att_cmd", vr::ATT_CMD, 2),
+    Block::new("x_ref", vr::X_REF, 8),
+];
+
+/// The outputs of one value-reference group (`100 · group`), as a slice indexed by `vr % 100`:
+/// the FMU's fast path of whole-vector reads.
+#[inline]
+pub fn output_block(o: &ControllerOutputs, group: u32) -> Option<&[f64]> {
+    // The groups are 300, 400, …, 1100: the part is the group's index from the first.
+    let part = group.checked_sub(vr::OMEGA_CMD)? / 100;
+    if !group.is_multiple_of(100) {
+        return None;
+    }
+    o.part(part as usize)
+}
+
+/// The output with value reference `vr`, if it is one.
+#[inline]
+pub fn output(o: &ControllerOutputs, vr: u32) -> Option<f64> {
+    output_block(o, vr - vr % 100)?
+        .get((vr % 100) as usize)
+        .copied()
+}
+
+/// The controller's outputs in [`OUTPUTS`] order.
+pub fn output_values(o: &ControllerOutputs, out: &mut Vec<f64>) {
+    for part in o.parts() {
+        out.extend_from_slice(part);
+    }
+}
+
+/// The inverse of [`output_values`].
+pub fn outputs_from_values(v: &[f64]) -> Result<ControllerOutputs, LengthError> {
+    let expected = block_len(&OUTPUTS);
+    if v.len() != expected {
+        return Err(LengthError {
+            what: "controller outputs",
+            expected,
+            got: v.len(),
+        });
+    }
+    let mut o = ControllerOutputs {
+        omega_cmd: PerRotor::zeros(),
+        u: Vector4::zeros(),
+        fa_hat: Vector4::zeros(),
+        fs_hat: Vector4::zeros(),
+        x_hat: InnerState::zeros(),
+        delta: Vector4::zeros(),
+        rho_bar: 0.0,
+        att_cmd: Vector2::zeros(),
+        x_ref: InnerState::zeros(),
+    };
+    let mut at = 0;
+    for part in o.parts_mut() {
+        part.copy_from_slice(&v[at..at + part.len()]);
+        at += part.len();
+    }
+    Ok(o)
+}
+
+// ---- parameters --------------------------------------------------------------------------------
+
+/// The controller FMU's plant parameters: the plant FMU's physical parameters except the motor
+/// lag (the design model has an ideal motor, SPEC §3), so that a master sets both FMUs to one
+/// airframe.
+pub fn physical_parameters(params: &PlantParams) -> Vec<(String, ParameterValue)> {
+    physical::values(params, true)
+}
+
+fn real(store: &Store<LEN>, vr: u32) -> f64 {
+    store
+        .real(vr)
+        .unwrap_or_else(|| panic!("vr {vr} is a stored Real of the table"))
+}
+
+fn boolean(store: &Store<LEN>, vr: u32) -> bool {
+    store
+        .boolean(vr)
+        .unwrap_or_else(|| panic!("vr {vr} is a stored Boolean of the table"))
+}
+
+/// The controller code stored in the FMU.
+pub fn read_kind(store: &Store<LEN>) -> Result<ControllerKind, ModelError> {
+    let code = store
+        .integer(vr::CONTROLLER)
+        .unwrap_or_else(|| panic!("`controller` is a stored Integer of the table"));
+    ControllerKind::from_code(code).ok_or_else(|| {
+        ModelError::invalid(format!(
+            "controller parameter `controller` = {code} is invalid: {}",
+            ControllerKind::CODES
+        ))
+    })
+}
+
+/// The plant parameters stored in the FMU (the controller has no motor model: `tau_motor` = 0).
+pub fn read_params(store: &Store<LEN>) -> Result<PlantParams, ModelError> {
+    physical::read(store, vr::M, true)
+}
+
+/// The tunables stored in the FMU.
+pub fn read_tunables(store: &Store<LEN>) -> Tunables {
+    Tunables {
+        gamma_scale: real(store, vr::GAMMA_SCALE),
+        sigma_scale: real(store, vr::SIGMA_SCALE),
+        a_f: real(store, vr::A_F),
+        eta_s: real(store, vr::ETA_S),
+        rho_p: real(store, vr::RHO_P),
+        k_rho: real(store, vr::K_RHO),
+        rho_bar_max: real(store, vr::RHO_BAR_MAX),
+        smc_enabled: boolean(store, vr::SMC_ENABLED),
+        kp: real(store, vr::KP),
+        kd: real(store, vr::KD),
+        ki: real(store, vr::KI),
+        attitude_limit: real(store, vr::ATTITUDE_LIMIT),
+        uc_tau: real(store, vr::UC_TAU),
+        filter: CommandFilter {
+            omega: real(store, vr::FILTER_OMEGA),
+            zeta: real(store, vr::FILTER_ZETA),
+        },
+        use_builtin_reference: boolean(store, vr::USE_BUILTIN_REFERENCE),
+    }
+}
+
+/// `allow_gains_mismatch` as stored in the FMU.
+pub fn read_allow_gains_mismatch(store: &Store<LEN>) -> bool {
+    boolean(store, vr::ALLOW_GAINS_MISMATCH)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi_core::table::Causality;
+
+    #[test]
+    fn every_output_of_the_table_is_in_its_block_in_recorded_order() {
+        let outputs: Vec<&str> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(crate::names(&OUTPUTS), outputs);
+    }
+
+    #[test]
+    fn the_stored_defaults_are_the_libraries() {
+        let store = Store::<LEN>::new(&VARIABLES);
+        assert_eq!(read_kind(&store).unwrap(), ControllerKind::Proposed);
+        assert_eq!(read_params(&store).unwrap(), PlantParams::DEFAULT);
+        assert_eq!(read_tunables(&store), Tunables::DEFAULT);
+        assert!(!read_allow_gains_mismatch(&store));
+    }
+}
