@@ -1,13 +1,16 @@
 //! The typed `modelDescription.xml` of an FMI 2.0 Co-Simulation FMU, its parser, and the
-//! name → value-reference lookups.
+//! name → value-reference lookups. The element tree, the attribute errors, the types and
+//! enumerations both standards share are `fmi_import`'s.
 
 use std::collections::HashMap;
-use std::fmt;
 use std::path::Path;
 
-use crate::error::{DescriptionError, Error, Mismatch};
-use crate::xml::{
+use fmi_import::xml::{
     self, Element, INT, flag, invalid, optional, optional_bool, optional_real, parse_enum, required,
+};
+use fmi_import::{
+    Causality, DefaultExperiment, DescriptionError, Error, Expected, Initial, VarType, Variability,
+    nearest_names,
 };
 
 /// An FMI 2.0 value reference.
@@ -64,35 +67,6 @@ pub struct CoSimulation {
     pub can_serialize_fmu_state: bool,
     #[allow(missing_docs)]
     pub provides_directional_derivative: bool,
-}
-
-/// `<DefaultExperiment>`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct DefaultExperiment {
-    #[allow(missing_docs)]
-    pub start_time: Option<f64>,
-    #[allow(missing_docs)]
-    pub stop_time: Option<f64>,
-    #[allow(missing_docs)]
-    pub tolerance: Option<f64>,
-    #[allow(missing_docs)]
-    pub step_size: Option<f64>,
-}
-
-impl DefaultExperiment {
-    /// The `<DefaultExperiment>` child of `root`, if any (the same element in FMI 2.0 and 3.0).
-    pub fn of(root: &Element) -> Result<Option<Self>, DescriptionError> {
-        root.child("DefaultExperiment")
-            .map(|e| {
-                Ok(DefaultExperiment {
-                    start_time: optional_real(e, "startTime")?,
-                    stop_time: optional_real(e, "stopTime")?,
-                    tolerance: optional_real(e, "tolerance")?,
-                    step_size: optional_real(e, "stepSize")?,
-                })
-            })
-            .transpose()
-    }
 }
 
 /// One `<ScalarVariable>`.
@@ -201,102 +175,6 @@ impl VariableKind {
     }
 }
 
-/// The five FMI 2.0 scalar types.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum VarType {
-    #[allow(missing_docs)]
-    Real,
-    #[allow(missing_docs)]
-    Integer,
-    #[allow(missing_docs)]
-    Boolean,
-    #[allow(missing_docs)]
-    String,
-    /// Accessed with `fmi2GetInteger`/`fmi2SetInteger`.
-    Enumeration,
-}
-
-impl fmt::Display for VarType {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-            VarType::Enumeration => "Enumeration",
-        })
-    }
-}
-
-/// An enumeration of modelDescription.xml spellings with `as_str`, `FromStr`, `Display` and the
-/// `EXPECTED` list for messages (also used by `fmi3_import` for FMI 3.0's enumerations).
-#[doc(hidden)]
-#[macro_export]
-macro_rules! xml_enum {
-    ($(#[$doc:meta])* $name:ident { $($variant:ident = $text:literal),+ $(,)? }) => {
-        $(#[$doc])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-        pub enum $name {
-            $(#[doc = concat!("`", $text, "`")] $variant),+
-        }
-
-        impl $name {
-            /// The spelling in modelDescription.xml.
-            pub fn as_str(self) -> &'static str {
-                match self { $($name::$variant => $text),+ }
-            }
-
-            /// The accepted spellings, for messages.
-            pub const EXPECTED: &'static str = concat!("one of", $(" \"", $text, "\""),+);
-        }
-
-        impl ::std::str::FromStr for $name {
-            type Err = ();
-            fn from_str(s: &str) -> Result<Self, ()> {
-                match s { $($text => Ok($name::$variant),)+ _ => Err(()) }
-            }
-        }
-
-        impl ::std::fmt::Display for $name {
-            fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
-                f.write_str(self.as_str())
-            }
-        }
-    };
-}
-
-xml_enum!(
-    /// `causality` of a variable.
-    Causality {
-        Parameter = "parameter",
-        CalculatedParameter = "calculatedParameter",
-        Input = "input",
-        Output = "output",
-        Local = "local",
-        Independent = "independent",
-    }
-);
-
-xml_enum!(
-    /// `variability` of a variable.
-    Variability {
-        Constant = "constant",
-        Fixed = "fixed",
-        Tunable = "tunable",
-        Discrete = "discrete",
-        Continuous = "continuous",
-    }
-);
-
-xml_enum!(
-    /// `initial` of a variable.
-    Initial {
-        Exact = "exact",
-        Approx = "approx",
-        Calculated = "calculated",
-    }
-);
-
 /// `<ModelStructure>`: each list holds `<Unknown>` elements.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct ModelStructure {
@@ -315,39 +193,6 @@ pub struct Unknown {
     pub index: usize,
     /// `dependencies` (1-based indices); None when the attribute is absent (depends on all).
     pub dependencies: Option<Vec<usize>>,
-}
-
-/// One connection a caller expects the FMU to offer; see
-/// [`ModelDescription::check_connections`].
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Expected<'a> {
-    /// Variable name.
-    pub name: &'a str,
-    /// Its type.
-    pub var_type: VarType,
-    /// Its causality.
-    pub causality: Causality,
-}
-
-impl<'a> Expected<'a> {
-    /// An expected variable.
-    pub fn new(name: &'a str, var_type: VarType, causality: Causality) -> Self {
-        Expected {
-            name,
-            var_type,
-            causality,
-        }
-    }
-
-    /// An expected Real input.
-    pub fn real_input(name: &'a str) -> Self {
-        Self::new(name, VarType::Real, Causality::Input)
-    }
-
-    /// An expected Real output.
-    pub fn real_output(name: &'a str) -> Self {
-        Self::new(name, VarType::Real, Causality::Output)
-    }
 }
 
 impl ModelDescription {
@@ -389,8 +234,8 @@ impl ModelDescription {
             Err(Error::WrongType {
                 name: name.to_owned(),
                 model: self.model_name.clone(),
-                expected,
-                found: v.var_type(),
+                expected: expected.to_string(),
+                found: v.var_type().to_string(),
             })
         }
     }
@@ -424,39 +269,15 @@ impl ModelDescription {
     /// Checks every expected connection at once and reports every mismatch (unknown name,
     /// wrong type, wrong causality) in one [`Error::Connections`].
     pub fn check_connections(&self, expected: &[Expected<'_>]) -> Result<(), Error> {
-        let mut mismatches = Vec::new();
-        for e in expected {
-            let Some(&i) = self.by_name.get(e.name) else {
-                mismatches.push(Mismatch::Unknown {
-                    name: e.name.to_owned(),
-                    suggestions: self.suggestions(e.name),
-                });
-                continue;
-            };
-            let v = &self.variables[i];
-            if v.var_type() != e.var_type {
-                mismatches.push(Mismatch::Type {
-                    name: e.name.to_owned(),
-                    expected: e.var_type,
-                    found: v.var_type(),
-                });
-            }
-            if v.causality != e.causality {
-                mismatches.push(Mismatch::Causality {
-                    name: e.name.to_owned(),
-                    expected: e.causality,
-                    found: v.causality,
-                });
-            }
-        }
-        if mismatches.is_empty() {
-            Ok(())
-        } else {
-            Err(Error::Connections {
-                model: self.model_name.clone(),
-                mismatches,
-            })
-        }
+        fmi_import::description::check_connections(
+            &self.model_name,
+            expected,
+            |name| {
+                let v = &self.variables[*self.by_name.get(name)?];
+                Some((v.var_type(), v.causality))
+            },
+            || self.variables.iter().map(|v| v.name.clone()).collect(),
+        )
     }
 
     /// The variables listed in `<ModelStructure><Outputs>`.
@@ -480,47 +301,6 @@ impl ModelDescription {
     }
 }
 
-/// Up to three of `names` within a small edit distance of `name` (or sharing the part before
-/// `[`), closest first: the "did you mean" of an unknown variable (shared with `fmi3_import`).
-pub fn nearest_names<'a>(name: &str, names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
-    let limit = (name.chars().count() / 3).clamp(1, 3);
-    let mut scored: Vec<(usize, &str)> = names
-        .into_iter()
-        .filter_map(|candidate| {
-            let d = edit_distance(name, candidate);
-            let same_array = match (name.split_once('['), candidate.split_once('[')) {
-                (Some((a, _)), Some((b, _))) => a == b,
-                _ => false,
-            };
-            (d <= limit || same_array).then_some((d, candidate))
-        })
-        .collect();
-    scored.sort();
-    scored
-        .into_iter()
-        .take(3)
-        .map(|(_, n)| n.to_owned())
-        .collect()
-}
-
-/// Levenshtein distance over chars (names are short).
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let above = row[j + 1];
-            row[j + 1] = (above + 1)
-                .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != cb));
-            diagonal = above;
-        }
-    }
-    row[b.len()]
-}
-
 // ---------------------------------------------------------------------------------------
 // Parsing
 // ---------------------------------------------------------------------------------------
@@ -537,6 +317,8 @@ fn from_root(root: &Element) -> Result<ModelDescription, DescriptionError> {
         return Err(DescriptionError::UnsupportedVersion {
             found: fmi_version.to_owned(),
             line: root.line,
+            standard: "FMI 2.0",
+            version: "2.0",
         });
     }
     let model_name = required(root, "modelName")?.to_owned();
@@ -544,7 +326,12 @@ fn from_root(root: &Element) -> Result<ModelDescription, DescriptionError> {
 
     let co_simulation = match root.child("CoSimulation") {
         Some(cs) => parse_co_simulation(cs)?,
-        None => return Err(DescriptionError::NoCoSimulation { model_name }),
+        None => {
+            return Err(DescriptionError::NoCoSimulation {
+                model_name,
+                standard: "FMI 2.0",
+            });
+        }
     };
 
     let default_experiment = DefaultExperiment::of(root)?;
@@ -790,6 +577,7 @@ fn check_outputs(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmi_import::Mismatch;
 
     const DOC: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="demo" guid="{abc}" generationTool="hand">
@@ -908,11 +696,8 @@ mod tests {
         assert!(
             matches!(
                 err,
-                Error::WrongType {
-                    expected: VarType::Real,
-                    found: VarType::Integer,
-                    ..
-                }
+                Error::WrongType { ref expected, ref found, .. }
+                    if expected == "Real" && found == "Integer"
             ),
             "{err}"
         );
@@ -984,7 +769,7 @@ mod tests {
         let doc = DOC.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#);
         assert!(matches!(
             ModelDescription::parse(&doc),
-            Err(DescriptionError::UnsupportedVersion { found, line: 2 }) if found == "3.0"
+            Err(DescriptionError::UnsupportedVersion { found, line: 2, .. }) if found == "3.0"
         ));
         let start = DOC.find("<CoSimulation").unwrap();
         let end = DOC.find("<UnitDefinitions>").unwrap();
@@ -1043,12 +828,5 @@ mod tests {
             DOC.replacen("<ModelVariables>", "<!-- c --><ModelVariables>", 1)
         );
         assert_eq!(ModelDescription::parse(&doc).unwrap().variables.len(), 7);
-    }
-
-    #[test]
-    fn edit_distance_is_levenshtein() {
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(edit_distance("", "abc"), 3);
-        assert_eq!(edit_distance("Omega[1]", "Omega[1]"), 0);
     }
 }

@@ -12,7 +12,7 @@ use fmi_abi::AsDeclared;
 use libloading::Library;
 
 use crate::description::CoSimulation;
-use crate::error::Error;
+use fmi_import::Error;
 
 pub(crate) use fmi_abi::fmi2::{
     Boolean as Fmi2Boolean, CO_SIMULATION as FMI2_CO_SIMULATION, CallbackFunctions, Component,

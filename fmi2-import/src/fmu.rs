@@ -8,9 +8,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use libloading::Library;
 use tempfile::TempDir;
 
-use crate::archive::{self, MODEL_DESCRIPTION};
-use crate::description::{Expected, ModelDescription, ValueReference};
-use crate::error::Error;
+use fmi_import::archive::{self, MODEL_DESCRIPTION};
+use fmi_import::{Error, Expected};
+
+use crate::description::{ModelDescription, ValueReference};
 use crate::ffi::Api;
 use crate::instance::{Instance, InstanceOptions};
 
@@ -36,6 +37,7 @@ pub(crate) struct Shared {
     pub binary: PathBuf,
     pub guid: CString,
     pub resource_uri: CString,
+    pub resources: PathBuf,
     pub live_instances: AtomicUsize,
     dir: TempDir,
 }
@@ -50,7 +52,7 @@ impl Fmu {
     /// [`Error::IncompatibleBinary`].
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu, Error> {
         let path = path.as_ref();
-        let dir = archive::unpack(path, archive::PLATFORM)?;
+        let dir = archive::unpack(path, crate::PLATFORM)?;
 
         let md_path = dir.path().join(MODEL_DESCRIPTION);
         let text = std::fs::read_to_string(&md_path).map_err(|source| Error::Io {
@@ -63,13 +65,14 @@ impl Fmu {
         })?;
 
         let cs = &description.co_simulation;
-        let entry = archive::binary_entry(&cs.model_identifier);
+        let entry = crate::binary_entry(&cs.model_identifier);
         let binary = dir.path().join(&entry);
         if !binary.is_file() {
             return Err(Error::MissingBinary {
                 fmu: path.to_owned(),
                 entry,
                 model_identifier: cs.model_identifier.clone(),
+                present: archive::platforms_in(dir.path()),
             });
         }
 
@@ -81,10 +84,8 @@ impl Fmu {
 
         let no_nul = |what, s: &str| CString::new(s).map_err(|_| Error::NulInString { what });
         let guid = no_nul("the guid", &description.guid)?;
-        let resource_uri = no_nul(
-            "the resource directory",
-            &archive::file_uri(&dir.path().join("resources")),
-        )?;
+        let resources = dir.path().join("resources");
+        let resource_uri = no_nul("the resource directory", &archive::file_uri(&resources))?;
 
         Ok(Fmu {
             shared: Arc::new(Shared {
@@ -95,6 +96,7 @@ impl Fmu {
                 binary,
                 guid,
                 resource_uri,
+                resources,
                 live_instances: AtomicUsize::new(0),
                 dir,
             }),
@@ -119,6 +121,11 @@ impl Fmu {
     /// The loaded shared object.
     pub fn binary_path(&self) -> &Path {
         &self.shared.binary
+    }
+
+    /// The unpacked `resources/` directory (it may not exist).
+    pub fn resource_dir(&self) -> &Path {
+        &self.shared.resources
     }
 
     /// The `fmuResourceLocation` passed to `fmi2Instantiate`.
@@ -216,6 +223,7 @@ fn check_abi(api: &Api, binary: &Path) -> Result<(), Error> {
         None => Ok(()),
         Some(reason) => Err(Error::IncompatibleBinary {
             path: binary.to_owned(),
+            expected: "an FMI 2.0 binary with the default types platform",
             reason,
         }),
     }

@@ -3,17 +3,20 @@
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::ptr::{self, NonNull};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::Ordering;
+
+use fmi_import::{
+    CallError, Echo, Error, FmuState, LogBuffer, LogMessage, Outcome, States, Status,
+};
 
 use crate::description::{ModelDescription, ValueReference};
-use crate::error::{CallError, Error, Outcome, Status};
 use crate::ffi::{
     self, CallbackFunctions, FMI2_CO_SIMULATION, FMI2_DO_STEP_STATUS, FMI2_FALSE,
     FMI2_LAST_SUCCESSFUL_TIME, FMI2_PENDING_STATUS, FMI2_TERMINATED, FMI2_TRUE, FmuStatePtr,
     RawStatus,
 };
 use crate::fmu::Fmu;
-use crate::logging::{Echo, LogBuffer, LogEnv, LogMessage, fmi2_import_c_logger};
+use crate::logging::{LogEnv, fmi2_import_c_logger};
 
 /// How to create an instance.
 #[derive(Debug, Clone)]
@@ -44,23 +47,6 @@ impl Default for InstanceOptions {
     }
 }
 
-/// Distinguishes instances, so a state cannot be handed to one that did not make it.
-static NEXT_INSTANCE_ID: AtomicU64 = AtomicU64::new(1);
-
-/// A saved FMU state (`fmi2FMUstate`), usable only with the instance that created it.
-///
-/// States still alive when their instance is dropped are freed with it; to release one
-/// earlier, use [`Instance::free_fmu_state`].
-#[derive(Debug)]
-pub struct FmuState {
-    ptr: FmuStatePtr,
-    owner: u64,
-}
-
-// SAFETY: an FmuState is an opaque token; it is only ever dereferenced by the FMU, through
-// the owning (non-Sync) Instance.
-unsafe impl Send for FmuState {}
-
 /// An instantiated FMI 2.0 Co-Simulation slave.
 ///
 /// Freed (`fmi2FreeInstance`) on drop; holds the [`Fmu`] (library and unpacked directory)
@@ -75,13 +61,12 @@ pub struct Instance {
     component: NonNull<c_void>,
     fmu: Fmu,
     name: String,
-    id: u64,
     log: Arc<LogBuffer>,
     /// Box::into_raw'd; the FMU holds pointers to both until fmi2FreeInstance.
     env: *mut LogEnv,
     callbacks: *mut CallbackFunctions,
     /// FMU states created by this instance and not yet freed.
-    states: Vec<FmuStatePtr>,
+    states: States,
 }
 
 // SAFETY: the component, the callback struct and the log environment are owned by this
@@ -151,6 +136,7 @@ impl Instance {
             }
             shared.live_instances.fetch_sub(1, Ordering::AcqRel);
             return Err(Error::Instantiate {
+                function: "fmi2Instantiate",
                 instance: name.to_owned(),
                 messages,
             });
@@ -160,11 +146,10 @@ impl Instance {
             component,
             fmu: fmu.clone(),
             name: name.to_owned(),
-            id: NEXT_INSTANCE_ID.fetch_add(1, Ordering::Relaxed),
             log,
             env,
             callbacks,
-            states: Vec::new(),
+            states: States::new(),
         };
         if options.logging_on && options.categories.is_some() {
             let refs: Vec<&str> = categories.iter().filter_map(|c| c.to_str().ok()).collect();
@@ -174,7 +159,7 @@ impl Instance {
     }
 
     #[inline(always)]
-    fn c(&self) -> ffi::Component {
+    fn raw(&self) -> ffi::Component {
         self.component.as_ptr()
     }
 
@@ -209,6 +194,12 @@ impl Instance {
         &self.fmu.shared.description
     }
 
+    /// The messages the FMU logged (the last `max_messages`): `log().snapshot()` copies them,
+    /// `log().take()` removes them.
+    pub fn log(&self) -> &LogBuffer {
+        &self.log
+    }
+
     /// A copy of the messages collected so far (at most `max_messages`, oldest first).
     pub fn messages(&self) -> Vec<LogMessage> {
         self.log.snapshot()
@@ -238,7 +229,7 @@ impl Instance {
         // SAFETY: `ptrs` holds `ptrs.len()` valid strings for the duration of the call.
         let raw = unsafe {
             (self.api().set_debug_logging)(
-                self.c(),
+                self.raw(),
                 fmi2_bool(logging_on),
                 ptrs.len(),
                 if ptrs.is_empty() {
@@ -262,7 +253,7 @@ impl Instance {
         // SAFETY: plain values.
         let raw = unsafe {
             (self.api().setup_experiment)(
-                self.c(),
+                self.raw(),
                 fmi2_bool(tolerance.is_some()),
                 tolerance.unwrap_or(0.0),
                 start_time,
@@ -280,7 +271,7 @@ impl Instance {
     ) -> Result<Outcome, CallError> {
         let mark = self.log.mark();
         // SAFETY: `f` was resolved from this instance's library.
-        let raw = unsafe { f(self.c()) };
+        let raw = unsafe { f(self.raw()) };
         self.check(raw, function, mark)
     }
 
@@ -328,7 +319,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: both slices have `vrs.len()` elements.
         let raw = unsafe {
-            (self.api().get_real)(self.c(), vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+            (self.api().get_real)(self.raw(), vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
         };
         self.check(raw, "fmi2GetReal", mark)
     }
@@ -351,7 +342,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: both slices have `vrs.len()` elements.
         let raw =
-            unsafe { (self.api().set_real)(self.c(), vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+            unsafe { (self.api().set_real)(self.raw(), vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         self.check(raw, "fmi2SetReal", mark)
     }
 
@@ -372,7 +363,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: both slices have `vrs.len()` elements; fmi2Integer is a C int (i32).
         let raw = unsafe {
-            (self.api().get_integer)(self.c(), vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+            (self.api().get_integer)(self.raw(), vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
         };
         self.check(raw, "fmi2GetInteger", mark)
     }
@@ -393,8 +384,9 @@ impl Instance {
         );
         let mark = self.log.mark();
         // SAFETY: both slices have `vrs.len()` elements.
-        let raw =
-            unsafe { (self.api().set_integer)(self.c(), vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let raw = unsafe {
+            (self.api().set_integer)(self.raw(), vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
         self.check(raw, "fmi2SetInteger", mark)
     }
 
@@ -419,7 +411,7 @@ impl Instance {
             let mark = self.log.mark();
             // SAFETY: `raw_values` has room for `n` ≤ BOOL_CHUNK values.
             let raw = unsafe {
-                (self.api().get_boolean)(self.c(), vr_chunk.as_ptr(), n, raw_values.as_mut_ptr())
+                (self.api().get_boolean)(self.raw(), vr_chunk.as_ptr(), n, raw_values.as_mut_ptr())
             };
             outcome = worse(outcome, self.check(raw, "fmi2GetBoolean", mark)?);
             for (out, &v) in out_chunk.iter_mut().zip(&raw_values[..n]) {
@@ -453,7 +445,7 @@ impl Instance {
             let mark = self.log.mark();
             // SAFETY: `raw_values[..n]` is initialised.
             let raw = unsafe {
-                (self.api().set_boolean)(self.c(), vr_chunk.as_ptr(), n, raw_values.as_ptr())
+                (self.api().set_boolean)(self.raw(), vr_chunk.as_ptr(), n, raw_values.as_ptr())
             };
             outcome = worse(outcome, self.check(raw, "fmi2SetBoolean", mark)?);
         }
@@ -478,7 +470,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: `ptrs` has `vrs.len()` slots.
         let raw = unsafe {
-            (self.api().get_string)(self.c(), vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr())
+            (self.api().get_string)(self.raw(), vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr())
         };
         let outcome = self.check(raw, "fmi2GetString", mark)?;
         for (out, &p) in values.iter_mut().zip(&ptrs) {
@@ -517,7 +509,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: `ptrs` holds `vrs.len()` valid strings for the duration of the call.
         let raw =
-            unsafe { (self.api().set_string)(self.c(), vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) };
+            unsafe { (self.api().set_string)(self.raw(), vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) };
         Ok(self.check(raw, "fmi2SetString", mark)?)
     }
 
@@ -540,7 +532,7 @@ impl Instance {
         // SAFETY: plain values.
         let raw = unsafe {
             (self.api().do_step)(
-                self.c(),
+                self.raw(),
                 current_time,
                 step_size,
                 fmi2_bool(no_set_fmu_state_prior),
@@ -572,7 +564,7 @@ impl Instance {
         let mut value: c_int = 0;
         let mark = self.log.mark();
         // SAFETY: `value` is a valid out-pointer.
-        let raw = unsafe { f(self.c(), FMI2_DO_STEP_STATUS, &mut value) };
+        let raw = unsafe { f(self.raw(), FMI2_DO_STEP_STATUS, &mut value) };
         self.check(raw, "fmi2GetStatus", mark)?;
         Ok(Status::from_raw(value))
     }
@@ -583,7 +575,7 @@ impl Instance {
         let mut value: *const c_char = ptr::null();
         let mark = self.log.mark();
         // SAFETY: `value` is a valid out-pointer.
-        let raw = unsafe { f(self.c(), FMI2_PENDING_STATUS, &mut value) };
+        let raw = unsafe { f(self.raw(), FMI2_PENDING_STATUS, &mut value) };
         self.check(raw, "fmi2GetStringStatus", mark)?;
         Ok(if value.is_null() {
             String::new()
@@ -602,7 +594,7 @@ impl Instance {
         let mut value = 0.0;
         let mark = self.log.mark();
         // SAFETY: `value` is a valid out-pointer.
-        let raw = unsafe { f(self.c(), FMI2_LAST_SUCCESSFUL_TIME, &mut value) };
+        let raw = unsafe { f(self.raw(), FMI2_LAST_SUCCESSFUL_TIME, &mut value) };
         self.check(raw, "fmi2GetRealStatus", mark)?;
         Ok(value)
     }
@@ -614,7 +606,7 @@ impl Instance {
         let mut value: c_int = FMI2_FALSE;
         let mark = self.log.mark();
         // SAFETY: `value` is a valid out-pointer.
-        let raw = unsafe { f(self.c(), FMI2_TERMINATED, &mut value) };
+        let raw = unsafe { f(self.raw(), FMI2_TERMINATED, &mut value) };
         self.check(raw, "fmi2GetBooleanStatus", mark)?;
         Ok(value != FMI2_FALSE)
     }
@@ -640,7 +632,7 @@ impl Instance {
         // SAFETY: slice lengths checked above.
         let raw = unsafe {
             f(
-                self.c(),
+                self.raw(),
                 unknown.as_ptr(),
                 unknown.len(),
                 known.as_ptr(),
@@ -671,7 +663,7 @@ impl Instance {
         // SAFETY: slice lengths checked above.
         let raw = unsafe {
             f(
-                self.c(),
+                self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
                 orders.as_ptr(),
@@ -700,7 +692,7 @@ impl Instance {
         // SAFETY: slice lengths checked above.
         let raw = unsafe {
             f(
-                self.c(),
+                self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
                 orders.as_ptr(),
@@ -728,92 +720,55 @@ impl Instance {
         Self::optional(f, function)
     }
 
-    fn check_owner(&self, state: &FmuState) -> Result<(), Error> {
-        if state.owner == self.id && self.states.contains(&state.ptr) {
-            Ok(())
-        } else {
-            Err(Error::ForeignState)
-        }
-    }
-
     /// `fmi2GetFMUstate` into a new state.
     pub fn get_fmu_state(&mut self) -> Result<FmuState, Error> {
         let f = self.state_fn(self.api().get_fmu_state, "fmi2GetFMUstate")?;
         let mut p: FmuStatePtr = ptr::null_mut();
         let mark = self.log.mark();
         // SAFETY: *p == NULL asks the FMU for a new state.
-        let raw = unsafe { f(self.c(), &mut p) };
+        let raw = unsafe { f(self.raw(), &mut p) };
         self.check(raw, "fmi2GetFMUstate", mark)?;
-        self.adopt(p, "fmi2GetFMUstate")
-    }
-
-    fn adopt(&mut self, p: FmuStatePtr, function: &'static str) -> Result<FmuState, Error> {
-        if p.is_null() {
-            return Err(Error::Call(CallError {
-                function,
-                status: Status::Error,
-                instance: self.name.clone(),
-                messages: vec![LogMessage {
-                    status: Status::Error,
-                    category: "fmi2_import".into(),
-                    instance: self.name.clone(),
-                    message: format!("{function} returned fmi2OK but no state"),
-                }],
-            }));
-        }
-        self.states.push(p);
-        Ok(FmuState {
-            ptr: p,
-            owner: self.id,
-        })
+        self.states.adopt(p, "fmi2GetFMUstate", &self.name)
     }
 
     /// `fmi2GetFMUstate` overwriting an existing state of this instance.
     pub fn update_fmu_state(&mut self, state: &mut FmuState) -> Result<Outcome, Error> {
-        self.check_owner(state)?;
+        self.states.check(state)?;
         let f = self.state_fn(self.api().get_fmu_state, "fmi2GetFMUstate")?;
-        let mut p = state.ptr;
+        let mut p = state.ptr();
         let mark = self.log.mark();
         // SAFETY: `p` is a live state of this instance; the FMU overwrites it in place.
-        let raw = unsafe { f(self.c(), &mut p) };
+        let raw = unsafe { f(self.raw(), &mut p) };
         let outcome = self.check(raw, "fmi2GetFMUstate", mark)?;
-        if p != state.ptr {
-            // The FMU replaced the state object: track the new pointer.
-            for slot in &mut self.states {
-                if *slot == state.ptr {
-                    *slot = p;
-                }
-            }
-            state.ptr = p;
-        }
+        // The FMU may have replaced the state object: track the new pointer.
+        self.states.replace(state, p);
         Ok(outcome)
     }
 
     /// `fmi2SetFMUstate`: restore a state of this instance.
     pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<Outcome, Error> {
-        self.check_owner(state)?;
+        self.states.check(state)?;
         let f = self.state_fn(self.api().set_fmu_state, "fmi2SetFMUstate")?;
         let mark = self.log.mark();
         // SAFETY: a live state of this instance.
-        let raw = unsafe { f(self.c(), state.ptr) };
+        let raw = unsafe { f(self.raw(), state.ptr()) };
         Ok(self.check(raw, "fmi2SetFMUstate", mark)?)
     }
 
     /// `fmi2FreeFMUstate`.
     pub fn free_fmu_state(&mut self, state: FmuState) -> Result<Outcome, Error> {
-        self.check_owner(&state)?;
+        self.states.check(&state)?;
         let f = self.state_fn(self.api().free_fmu_state, "fmi2FreeFMUstate")?;
-        self.states.retain(|&p| p != state.ptr);
-        let mut p = state.ptr;
+        let mut p = self.states.forget(state);
         let mark = self.log.mark();
         // SAFETY: a live state of this instance, no longer tracked.
-        let raw = unsafe { f(self.c(), &mut p) };
+        let raw = unsafe { f(self.raw(), &mut p) };
         Ok(self.check(raw, "fmi2FreeFMUstate", mark)?)
     }
 
     /// `fmi2SerializedFMUstateSize` + `fmi2SerializeFMUstate`.
     pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>, Error> {
-        self.check_owner(state)?;
+        self.states.check(state)?;
         let size_fn = self.state_fn(
             self.api().serialized_fmu_state_size,
             "fmi2SerializedFMUstateSize",
@@ -822,12 +777,12 @@ impl Instance {
         let mut size = 0usize;
         let mark = self.log.mark();
         // SAFETY: a live state; `size` is a valid out-pointer.
-        let raw = unsafe { size_fn(self.c(), state.ptr, &mut size) };
+        let raw = unsafe { size_fn(self.raw(), state.ptr(), &mut size) };
         self.check(raw, "fmi2SerializedFMUstateSize", mark)?;
         let mut bytes = vec![0u8; size];
         let mark = self.log.mark();
         // SAFETY: `bytes` has `size` bytes.
-        let raw = unsafe { serialize(self.c(), state.ptr, bytes.as_mut_ptr().cast(), size) };
+        let raw = unsafe { serialize(self.raw(), state.ptr(), bytes.as_mut_ptr().cast(), size) };
         self.check(raw, "fmi2SerializeFMUstate", mark)?;
         Ok(bytes)
     }
@@ -838,9 +793,9 @@ impl Instance {
         let mut p: FmuStatePtr = ptr::null_mut();
         let mark = self.log.mark();
         // SAFETY: `bytes` is readable for its length; *p == NULL asks for a new state.
-        let raw = unsafe { f(self.c(), bytes.as_ptr().cast(), bytes.len(), &mut p) };
+        let raw = unsafe { f(self.raw(), bytes.as_ptr().cast(), bytes.len(), &mut p) };
         self.check(raw, "fmi2DeSerializeFMUstate", mark)?;
-        self.adopt(p, "fmi2DeSerializeFMUstate")
+        self.states.adopt(p, "fmi2DeSerializeFMUstate", &self.name)
     }
 }
 
@@ -848,7 +803,7 @@ impl Drop for Instance {
     fn drop(&mut self) {
         let api = *self.api();
         if let Some(free_state) = api.free_fmu_state {
-            for mut p in self.states.drain(..) {
+            for mut p in self.states.drain() {
                 // SAFETY: live states of this instance; the status cannot be acted on here.
                 unsafe { free_state(self.component.as_ptr(), &mut p) };
             }

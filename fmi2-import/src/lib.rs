@@ -1,7 +1,10 @@
 //! # fmi2_import — an FMI 2.0 Co-Simulation importer
 //!
 //! Loads any FMI 2.0 Co-Simulation `.fmu` through the FMI C ABI — it knows nothing of how
-//! the FMU was built — and wraps it in safe types:
+//! the FMU was built — and wraps it in safe types. What importing is in both standards (the
+//! archive, the XML tree and its errors, call errors, the message buffer, FMU states, the
+//! [`fmi_import::CoSimFmu`] / [`fmi_import::Slave`] traits, implemented here) is
+//! `fmi_import`'s; `fmi3_import` is the FMI 3.0 sibling.
 //!
 //! * [`Fmu::open`] unpacks the archive into a temporary directory owned by the [`Fmu`],
 //!   parses `modelDescription.xml` into a typed [`ModelDescription`], `dlopen`s
@@ -64,28 +67,43 @@
 
 #![warn(missing_docs)]
 
-pub mod archive;
+mod cosim;
 mod description;
-mod error;
 mod ffi;
 mod fmu;
 mod instance;
 mod logging;
-pub mod xml;
 
-pub use archive::file_uri;
-pub use description::{
-    Causality, CoSimulation, DefaultExperiment, Expected, Initial, ModelDescription,
-    ModelStructure, ScalarVariable, Unknown, ValueReference, VarType, Variability, VariableKind,
-    nearest_names,
+pub use description::{CoSimulation, ModelDescription, ModelStructure, ScalarVariable, Unknown};
+pub use description::{ValueReference, VariableKind};
+pub use fmi_import::{
+    CallError, Causality, DefaultExperiment, DescriptionError, Echo, Error, Expected, FmuState,
+    Initial, LogBuffer, LogMessage, Mismatch, Outcome, Status, VarType, Variability, archive,
+    file_uri, nearest_names, xml,
 };
-pub use error::{CallError, DescriptionError, Error, Mismatch, Outcome, Status};
 pub use fmu::Fmu;
-pub use instance::{FmuState, Instance, InstanceOptions};
-pub use logging::{Echo, LogBuffer, LogMessage};
+pub use instance::{Instance, InstanceOptions};
 
-/// The `binaries/` sub-folder this build loads from (`linux64` on x86-64 Linux).
-pub const PLATFORM: &str = archive::PLATFORM;
+/// The platform folder under `binaries/` for this build (FMI 2.0 §2.3 names:
+/// `linux64`, `darwin64`, `win64`, …).
+pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
+    "linux64"
+} else if cfg!(all(target_os = "linux", target_arch = "x86")) {
+    "linux32"
+} else if cfg!(all(target_os = "macos", target_arch = "x86_64")) {
+    "darwin64"
+} else if cfg!(all(target_os = "windows", target_arch = "x86_64")) {
+    "win64"
+} else if cfg!(all(target_os = "windows", target_arch = "x86")) {
+    "win32"
+} else {
+    "unsupported-platform"
+};
+
+/// `binaries/<PLATFORM>/<model_identifier>.<suffix>`, as an archive entry name.
+pub(crate) fn binary_entry(model_identifier: &str) -> String {
+    archive::binary_entry(PLATFORM, model_identifier)
+}
 
 #[cfg(test)]
 mod tests {

@@ -520,7 +520,10 @@ fn wrong_guid_fails_instantiate_with_the_fmus_reason() {
     let xml = LAG_XML.replace("{7b8a3c1e-lag-0001-c-test-fmu}", "{another-guid}");
     let fmu = Fmu::open(package("lag_wrong_guid", Some(&xml), Some(Variant::Full))).unwrap();
     let err = fmu.instantiate("g").unwrap_err();
-    let Error::Instantiate { instance, messages } = &err else {
+    let Error::Instantiate {
+        instance, messages, ..
+    } = &err
+    else {
         panic!("{err}")
     };
     assert_eq!(instance, "g");

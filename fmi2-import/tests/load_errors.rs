@@ -103,7 +103,7 @@ fn wrong_fmi_version_is_rejected() {
         panic!("{err:?}")
     };
     assert!(
-        matches!(&**source, DescriptionError::UnsupportedVersion { found, line: 2 } if found == "1.0"),
+        matches!(&**source, DescriptionError::UnsupportedVersion { found, line: 2, .. } if found == "1.0"),
         "{err:?}"
     );
     assert!(err.to_string().contains("fmiVersion=\"1.0\""), "{err}");
@@ -149,7 +149,7 @@ fn fmu_without_co_simulation_is_rejected() {
         panic!("{err:?}")
     };
     assert!(
-        matches!(&**source, DescriptionError::NoCoSimulation { model_name } if model_name == "lag"),
+        matches!(&**source, DescriptionError::NoCoSimulation { model_name, .. } if model_name == "lag"),
         "{err:?}"
     );
 }

@@ -1,5 +1,5 @@
 //! The typed `modelDescription.xml` of an FMI 3.0 Co-Simulation FMU and its parser. The
-//! element tree, the attribute helpers and their errors are `fmi2_import`'s (one home for how a
+//! element tree, the attribute helpers and their errors are `fmi_import`'s (one home for how a
 //! bad attribute is reported); what is FMI 3.0's own is here: the typed variable elements,
 //! `<Dimension>` arrays, `instantiationToken`, `<Output valueReference=…>`.
 
@@ -7,18 +7,16 @@ use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
 
-use fmi2_import::xml::{
+use fmi_import::xml::{
     self, Element, INT, flag, invalid, optional, optional_real, parse_bool, parse_enum, parse_real,
     required,
 };
-use fmi2_import::{DefaultExperiment, DescriptionError, Initial, Variability, nearest_names};
-
-use crate::error::Error;
+use fmi_import::{DefaultExperiment, DescriptionError, Error, Initial, Variability, nearest_names};
 
 /// An FMI 3.0 value reference.
 pub type ValueReference = u32;
 
-fmi2_import::xml_enum!(
+fmi_import::xml_enum!(
     /// `causality` of an FMI 3.0 variable.
     Causality {
         StructuralParameter = "structuralParameter",
@@ -233,21 +231,21 @@ impl ModelDescription {
         from_root(&xml::parse(text)?)
     }
 
-    /// Reads and parses a `modelDescription.xml` file (errors as `fmi2_import`'s).
+    /// Reads and parses a `modelDescription.xml` file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, Error> {
         let path = path.as_ref();
-        Ok(xml::read_description(path, path.display(), Self::parse)?)
+        xml::read_description(path, path.display(), Self::parse)
     }
 
     /// The variable with this name; an unknown name suggests close ones.
     pub fn variable(&self, name: &str) -> Result<&Variable, Error> {
         match self.by_name.get(name) {
             Some(&i) => Ok(&self.variables[i]),
-            None => Err(Error::Shared(fmi2_import::Error::UnknownVariable {
+            None => Err(Error::UnknownVariable {
                 name: name.to_owned(),
                 model: self.model_name.clone(),
                 suggestions: nearest_names(name, self.variables.iter().map(|v| v.name.as_str())),
-            })),
+            }),
         }
     }
 
@@ -263,9 +261,10 @@ impl ModelDescription {
             Ok(v.value_reference)
         } else {
             Err(Error::WrongType {
-                variable: format!("`{name}` of model `{}`", self.model_name),
-                expected,
-                found: v.var_type(),
+                name: name.to_owned(),
+                model: self.model_name.clone(),
+                expected: expected.to_string(),
+                found: v.var_type().to_string(),
             })
         }
     }

@@ -5,12 +5,12 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use fmi2_import::archive::{self, MODEL_DESCRIPTION};
+use fmi_import::Error;
+use fmi_import::archive::{self, MODEL_DESCRIPTION};
 use libloading::Library;
 use tempfile::TempDir;
 
 use crate::description::{ModelDescription, ValueReference, VarType};
-use crate::error::Error;
 use crate::instance::{Instance, InstanceOptions};
 use fmi_abi::AsDeclared;
 use fmi_abi::fmi3::Functions;
@@ -34,10 +34,7 @@ pub const PLATFORM: &str = if cfg!(all(target_arch = "x86_64", target_os = "linu
 
 /// `binaries/<tuple>/<model_identifier>.<so|dll|dylib>` for this build.
 pub fn binary_entry(model_identifier: &str) -> String {
-    format!(
-        "binaries/{PLATFORM}/{model_identifier}.{}",
-        archive::LIBRARY_SUFFIX
-    )
+    archive::binary_entry(PLATFORM, model_identifier)
 }
 
 /// An opened FMI 3.0 `.fmu`: cheap to clone (an `Arc`), `Send + Sync`. The unpacked directory
@@ -56,20 +53,21 @@ pub(crate) struct Shared {
     pub binary: PathBuf,
     pub token: CString,
     pub resource_path: CString,
+    pub resources: PathBuf,
     pub live_instances: AtomicUsize,
     dir: TempDir,
 }
 
 impl Fmu {
     /// Unpacks, parses and loads an FMI 3.0 Co-Simulation `.fmu`. Each way this fails names
-    /// the file, element, attribute or symbol: [`Error::Shared`] (I/O, zip, no
-    /// modelDescription.xml, a bad modelDescription.xml, `dlopen`), [`Error::MissingBinary`],
-    /// [`Error::MissingSymbol`], [`Error::IncompatibleBinary`].
+    /// the file, element, attribute or symbol: [`Error::Io`], [`Error::Zip`],
+    /// [`Error::MissingModelDescription`], [`Error::Description`], [`Error::LoadLibrary`],
+    /// [`Error::MissingBinary`], [`Error::MissingSymbol`], [`Error::IncompatibleBinary`].
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu, Error> {
         let path = path.as_ref();
         let dir = archive::unpack(path, PLATFORM)?;
         let md_path = dir.path().join(MODEL_DESCRIPTION);
-        let description = fmi2_import::xml::read_description(
+        let description = fmi_import::xml::read_description(
             &md_path,
             format_args!("{}/{MODEL_DESCRIPTION}", path.display()),
             ModelDescription::parse,
@@ -83,7 +81,7 @@ impl Fmu {
                 fmu: path.to_owned(),
                 entry,
                 model_identifier: id.clone(),
-                present: platforms_in(dir.path()),
+                present: archive::platforms_in(dir.path()),
             });
         }
         let library = archive::load(&binary)?;
@@ -92,8 +90,9 @@ impl Fmu {
         let functions =
             unsafe { Functions::<AsDeclared>::resolve(&library) }.map_err(|source| {
                 Error::MissingSymbol {
+                    symbol: source.symbol,
                     path: binary.clone(),
-                    source,
+                    reason: None,
                 }
             })?;
         // SAFETY: fmi3GetVersion returns a static string.
@@ -101,17 +100,18 @@ impl Fmu {
         if !version.starts_with("3.") {
             return Err(Error::IncompatibleBinary {
                 path: binary,
-                version,
+                expected: "an FMI 3.0 binary",
+                reason: format!("fmi3GetVersion() returned \"{version}\""),
             });
         }
 
-        let no_nul =
-            |what, s: &str| CString::new(s).map_err(|_| fmi2_import::Error::NulInString { what });
+        let no_nul = |what, s: &str| CString::new(s).map_err(|_| Error::NulInString { what });
         let token = no_nul("the instantiation token", &description.instantiation_token)?;
         // FMI 3.0 passes a native path with a trailing separator (not a URI as FMI 2.0 did).
-        let mut resources = dir.path().join("resources").display().to_string();
-        resources.push(std::path::MAIN_SEPARATOR);
-        let resource_path = no_nul("the resource directory", &resources)?;
+        let resources = dir.path().join("resources");
+        let mut native = resources.display().to_string();
+        native.push(std::path::MAIN_SEPARATOR);
+        let resource_path = no_nul("the resource directory", &native)?;
 
         Ok(Fmu {
             shared: Arc::new(Shared {
@@ -122,6 +122,7 @@ impl Fmu {
                 binary,
                 token,
                 resource_path,
+                resources,
                 live_instances: AtomicUsize::new(0),
                 dir,
             }),
@@ -141,6 +142,11 @@ impl Fmu {
     /// The temporary directory the archive was unpacked into.
     pub fn unpacked_dir(&self) -> &Path {
         self.shared.dir.path()
+    }
+
+    /// The unpacked `resources/` directory (it may not exist).
+    pub fn resource_dir(&self) -> &Path {
+        &self.shared.resources
     }
 
     /// The loaded shared library.
@@ -187,18 +193,6 @@ impl std::fmt::Debug for Fmu {
             .field("binary", &self.shared.binary)
             .finish_non_exhaustive()
     }
-}
-
-/// The platform tuples under `binaries/`, sorted (for the missing-binary message).
-fn platforms_in(dir: &Path) -> Vec<String> {
-    let mut found: Vec<String> = std::fs::read_dir(dir.join("binaries"))
-        .into_iter()
-        .flatten()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    found.sort();
-    found
 }
 
 /// # Safety

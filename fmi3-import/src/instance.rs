@@ -3,12 +3,13 @@
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::ptr::{self, NonNull};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::Ordering;
 
-use fmi2_import::{CallError, Echo, LogBuffer, LogMessage, Outcome, Status};
+use fmi_import::{
+    CallError, Echo, Error, FmuState, LogBuffer, LogMessage, Outcome, States, Status,
+};
 
 use crate::description::ValueReference;
-use crate::error::Error;
 use crate::fmu::Fmu;
 use fmi_abi::AsDeclared;
 use fmi_abi::fmi3::{self as abi, Functions};
@@ -59,20 +60,6 @@ pub struct StepResult {
     pub last_successful_time: f64,
 }
 
-/// Distinguishes instances, so a state cannot be handed to one that did not make it.
-static NEXT_INSTANCE_ID: AtomicU64 = AtomicU64::new(1);
-
-/// A saved FMU state (`fmi3FMUState`), usable only with the instance that made it; freed with
-/// its instance at the latest.
-#[derive(Debug)]
-pub struct FmuState {
-    ptr: abi::FmuState,
-    owner: u64,
-}
-
-// SAFETY: an opaque token, only dereferenced by the FMU through the owning (non-Sync) Instance.
-unsafe impl Send for FmuState {}
-
 /// What `instanceEnvironment` points at: where the logger puts messages.
 struct LogEnv {
     buffer: Arc<LogBuffer>,
@@ -111,11 +98,10 @@ pub struct Instance {
     instance: NonNull<c_void>,
     fmu: Fmu,
     name: String,
-    id: u64,
     log: Arc<LogBuffer>,
     /// Box::into_raw'd; the FMU holds it until fmi3FreeInstance.
     env: *mut LogEnv,
-    states: Vec<abi::FmuState>,
+    states: States,
 }
 
 // SAFETY: the instance and its environment are owned by this value and used only through it;
@@ -131,11 +117,11 @@ impl Instance {
     pub(crate) fn new(fmu: &Fmu, name: &str, options: &InstanceOptions) -> Result<Self, Error> {
         let shared = &fmu.shared;
         let cs = &shared.description.co_simulation;
-        let name_c = CString::new(name).map_err(|_| fmi2_import::Error::NulInString {
+        let name_c = CString::new(name).map_err(|_| Error::NulInString {
             what: "the instance name",
         })?;
         let token = match &options.instantiation_token {
-            Some(t) => CString::new(t.as_str()).map_err(|_| fmi2_import::Error::NulInString {
+            Some(t) => CString::new(t.as_str()).map_err(|_| Error::NulInString {
                 what: "the instantiation token",
             })?,
             None => shared.token.clone(),
@@ -143,9 +129,9 @@ impl Instance {
         let previous = shared.live_instances.fetch_add(1, Ordering::AcqRel);
         if cs.can_be_instantiated_only_once_per_process && previous > 0 {
             shared.live_instances.fetch_sub(1, Ordering::AcqRel);
-            return Err(Error::Shared(fmi2_import::Error::OnlyOncePerProcess {
+            return Err(Error::OnlyOncePerProcess {
                 model_identifier: cs.model_identifier.clone(),
-            }));
+            });
         }
         let log = Arc::new(LogBuffer::new(options.max_messages, options.echo.clone()));
         let env = Box::into_raw(Box::new(LogEnv {
@@ -181,6 +167,7 @@ impl Instance {
             drop(unsafe { Box::from_raw(env) });
             shared.live_instances.fetch_sub(1, Ordering::AcqRel);
             return Err(Error::Instantiate {
+                function: "fmi3InstantiateCoSimulation",
                 instance: name.to_owned(),
                 messages,
             });
@@ -189,10 +176,9 @@ impl Instance {
             instance,
             fmu: fmu.clone(),
             name: name.to_owned(),
-            id: NEXT_INSTANCE_ID.fetch_add(1, Ordering::Relaxed),
             log,
             env,
-            states: Vec::new(),
+            states: States::new(),
         })
     }
 
@@ -202,7 +188,7 @@ impl Instance {
     }
 
     #[inline(always)]
-    fn f(&self) -> &Functions<AsDeclared> {
+    fn api(&self) -> &Functions<AsDeclared> {
         &self.fmu.shared.functions
     }
 
@@ -234,7 +220,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: `ptrs` holds `ptrs.len()` strings alive for the call.
         let raw = unsafe {
-            (self.f().set_debug_logging)(self.raw(), fmi3_bool(on), ptrs.len(), ptrs.as_ptr())
+            (self.api().set_debug_logging)(self.raw(), fmi3_bool(on), ptrs.len(), ptrs.as_ptr())
         };
         Ok(self.check(raw, "fmi3SetDebugLogging", mark)?)
     }
@@ -249,7 +235,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: plain values.
         let raw = unsafe {
-            (self.f().enter_initialization_mode)(
+            (self.api().enter_initialization_mode)(
                 self.raw(),
                 fmi3_bool(tolerance.is_some()),
                 tolerance.unwrap_or(0.0),
@@ -275,19 +261,19 @@ impl Instance {
     /// `fmi3ExitInitializationMode`.
     pub fn exit_initialization_mode(&mut self) -> Result<Outcome, CallError> {
         self.simple(
-            self.f().exit_initialization_mode,
+            self.api().exit_initialization_mode,
             "fmi3ExitInitializationMode",
         )
     }
 
     /// `fmi3Terminate`.
     pub fn terminate(&mut self) -> Result<Outcome, CallError> {
-        self.simple(self.f().terminate, "fmi3Terminate")
+        self.simple(self.api().terminate, "fmi3Terminate")
     }
 
     /// `fmi3Reset`: back to the state right after instantiation.
     pub fn reset(&mut self) -> Result<Outcome, CallError> {
-        self.simple(self.f().reset, "fmi3Reset")
+        self.simple(self.api().reset, "fmi3Reset")
     }
 
     /// `fmi3DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)` and its out-arguments.
@@ -297,7 +283,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: the out-pointers are valid; any byte is a readable u8.
         let raw = unsafe {
-            (self.f().do_step)(
+            (self.api().do_step)(
                 self.raw(),
                 current_time,
                 step_size,
@@ -330,7 +316,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: each pointer is valid for the length passed with it.
         let raw = unsafe {
-            (self.f().get_float64)(
+            (self.api().get_float64)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -351,7 +337,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: as above.
         let raw = unsafe {
-            (self.f().set_float64)(
+            (self.api().set_float64)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -371,7 +357,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: as above.
         let raw = unsafe {
-            (self.f().get_int32)(
+            (self.api().get_int32)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -391,7 +377,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: as above.
         let raw = unsafe {
-            (self.f().set_int32)(
+            (self.api().set_int32)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -411,7 +397,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: as above.
         let raw = unsafe {
-            (self.f().get_int64)(
+            (self.api().get_int64)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -431,7 +417,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: as above.
         let raw = unsafe {
-            (self.f().set_int64)(
+            (self.api().set_int64)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -452,7 +438,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: as above.
         let raw = unsafe {
-            (self.f().get_boolean)(
+            (self.api().get_boolean)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -477,7 +463,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: as above.
         let raw = unsafe {
-            (self.f().set_boolean)(
+            (self.api().set_boolean)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -498,7 +484,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: as above.
         let raw = unsafe {
-            (self.f().get_string)(
+            (self.api().get_string)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -525,7 +511,7 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: `ptrs` holds `ptrs.len()` strings alive for the call.
         let raw = unsafe {
-            (self.f().set_string)(
+            (self.api().set_string)(
                 self.raw(),
                 vrs.as_ptr(),
                 vrs.len(),
@@ -548,37 +534,11 @@ impl Instance {
         if claimed {
             Ok(())
         } else {
-            Err(Error::Unsupported { function, flag })
-        }
-    }
-
-    fn check_owner(&self, state: &FmuState) -> Result<(), Error> {
-        if state.owner == self.id && self.states.contains(&state.ptr) {
-            Ok(())
-        } else {
-            Err(Error::Shared(fmi2_import::Error::ForeignState))
-        }
-    }
-
-    fn adopt(&mut self, p: abi::FmuState, function: &'static str) -> Result<FmuState, Error> {
-        if p.is_null() {
-            return Err(Error::Call(CallError {
+            Err(Error::Unsupported {
                 function,
-                status: Status::Error,
-                instance: self.name.clone(),
-                messages: vec![LogMessage {
-                    status: Status::Error,
-                    category: "fmi3_import".into(),
-                    instance: self.name.clone(),
-                    message: format!("{function} returned fmi3OK but no state"),
-                }],
-            }));
+                reason: format!("modelDescription.xml does not declare {flag}=\"true\""),
+            })
         }
-        self.states.push(p);
-        Ok(FmuState {
-            ptr: p,
-            owner: self.id,
-        })
     }
 
     /// `fmi3GetFMUState` into a new state.
@@ -587,46 +547,46 @@ impl Instance {
         let mut p: abi::FmuState = ptr::null_mut();
         let mark = self.log.mark();
         // SAFETY: *p == NULL asks for a new state.
-        let raw = unsafe { (self.f().get_fmu_state)(self.raw(), &mut p) };
+        let raw = unsafe { (self.api().get_fmu_state)(self.raw(), &mut p) };
         self.check(raw, "fmi3GetFMUState", mark)?;
-        self.adopt(p, "fmi3GetFMUState")
+        self.states.adopt(p, "fmi3GetFMUState", &self.name)
     }
 
     /// `fmi3SetFMUState`: restore a state of this instance.
     pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<Outcome, Error> {
-        self.check_owner(state)?;
+        self.states.check(state)?;
         self.require(false, "fmi3SetFMUState")?;
         let mark = self.log.mark();
         // SAFETY: a live state of this instance.
-        let raw = unsafe { (self.f().set_fmu_state)(self.raw(), state.ptr) };
+        let raw = unsafe { (self.api().set_fmu_state)(self.raw(), state.ptr()) };
         Ok(self.check(raw, "fmi3SetFMUState", mark)?)
     }
 
     /// `fmi3FreeFMUState`.
     pub fn free_fmu_state(&mut self, state: FmuState) -> Result<Outcome, Error> {
-        self.check_owner(&state)?;
-        self.states.retain(|&p| p != state.ptr);
-        let mut p = state.ptr;
+        self.states.check(&state)?;
+        let mut p = self.states.forget(state);
         let mark = self.log.mark();
         // SAFETY: a live state of this instance, no longer tracked.
-        let raw = unsafe { (self.f().free_fmu_state)(self.raw(), &mut p) };
+        let raw = unsafe { (self.api().free_fmu_state)(self.raw(), &mut p) };
         Ok(self.check(raw, "fmi3FreeFMUState", mark)?)
     }
 
     /// `fmi3SerializedFMUStateSize` + `fmi3SerializeFMUState`.
     pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>, Error> {
-        self.check_owner(state)?;
+        self.states.check(state)?;
         self.require(true, "fmi3SerializeFMUState")?;
         let mut size = 0usize;
         let mark = self.log.mark();
         // SAFETY: a live state; a valid out-pointer.
-        let raw = unsafe { (self.f().serialized_fmu_state_size)(self.raw(), state.ptr, &mut size) };
+        let raw =
+            unsafe { (self.api().serialized_fmu_state_size)(self.raw(), state.ptr(), &mut size) };
         self.check(raw, "fmi3SerializedFMUStateSize", mark)?;
         let mut bytes = vec![0u8; size];
         let mark = self.log.mark();
         // SAFETY: `bytes` has `size` bytes.
         let raw = unsafe {
-            (self.f().serialize_fmu_state)(self.raw(), state.ptr, bytes.as_mut_ptr(), size)
+            (self.api().serialize_fmu_state)(self.raw(), state.ptr(), bytes.as_mut_ptr(), size)
         };
         self.check(raw, "fmi3SerializeFMUState", mark)?;
         Ok(bytes)
@@ -639,17 +599,17 @@ impl Instance {
         let mark = self.log.mark();
         // SAFETY: `bytes` is readable for its length; *p == NULL asks for a new state.
         let raw = unsafe {
-            (self.f().deserialize_fmu_state)(self.raw(), bytes.as_ptr(), bytes.len(), &mut p)
+            (self.api().deserialize_fmu_state)(self.raw(), bytes.as_ptr(), bytes.len(), &mut p)
         };
         self.check(raw, "fmi3DeserializeFMUState", mark)?;
-        self.adopt(p, "fmi3DeserializeFMUState")
+        self.states.adopt(p, "fmi3DeserializeFMUState", &self.name)
     }
 }
 
 impl Drop for Instance {
     fn drop(&mut self) {
-        let f = *self.f();
-        for mut p in self.states.drain(..) {
+        let f = *self.api();
+        for mut p in self.states.drain() {
             // SAFETY: live states of this instance; the status cannot be acted on here.
             unsafe { (f.free_fmu_state)(self.instance.as_ptr(), &mut p) };
         }
@@ -678,6 +638,6 @@ impl std::fmt::Debug for Instance {
 fn c_strings(values: &[&str], what: &'static str) -> Result<Vec<CString>, Error> {
     values
         .iter()
-        .map(|v| CString::new(*v).map_err(|_| fmi2_import::Error::NulInString { what }.into()))
+        .map(|v| CString::new(*v).map_err(|_| Error::NulInString { what }))
         .collect()
 }

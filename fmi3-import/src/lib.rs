@@ -1,8 +1,9 @@
 //! # fmi3_import — an FMI 3.0 Co-Simulation importer
 //!
-//! The FMI 3.0 member of the importer family of [`fmi2_import`], whose archive unpacking,
-//! library loading, XML tree, attribute errors, "did you mean" names, call errors and message
-//! buffer it uses rather than repeats:
+//! The FMI 3.0 importer on `fmi_import`, the core it shares with `fmi2_import` (archive
+//! unpacking, library loading, the XML tree, attribute errors, "did you mean" names, call
+//! errors, the message buffer, FMU states, the [`fmi_import::CoSimFmu`] / [`fmi_import::Slave`]
+//! traits, implemented here); it does not depend on `fmi2_import`:
 //!
 //! * [`Fmu::open`] unpacks the archive, parses `modelDescription.xml` into a typed
 //!   [`ModelDescription`] (`Float64`, `Int32`, `Boolean`, `String`, `Enumeration` variables,
@@ -37,21 +38,20 @@
 
 #![warn(missing_docs)]
 
+mod cosim;
 mod description;
-mod error;
 mod fmu;
 mod instance;
 
 pub use description::{
     Causality, CoSimulation, ModelDescription, ValueReference, VarType, Variable, VariableKind,
 };
-pub use error::Error;
-pub use fmi2_import::{
-    CallError, DefaultExperiment, DescriptionError, Echo, Initial, LogMessage, Outcome, Status,
-    Variability,
+pub use fmi_import::{
+    CallError, DefaultExperiment, DescriptionError, Echo, Error, FmuState, Initial, LogMessage,
+    Outcome, Status, Variability,
 };
 pub use fmu::{Fmu, PLATFORM, binary_entry};
-pub use instance::{FmuState, Instance, InstanceOptions, StepResult};
+pub use instance::{Instance, InstanceOptions, StepResult};
 
 // The threading contract, checked at compile time: `Fmu` may be shared, an `Instance` (and
 // its states) moved to another thread but not shared.

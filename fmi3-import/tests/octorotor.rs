@@ -125,7 +125,7 @@ fn states_restore_and_round_trip_through_serialization() {
     let mut other = initialized(&fmu, "other");
     assert!(matches!(
         other.set_fmu_state(&saved),
-        Err(Error::Shared(fmi2_import::Error::ForeignState))
+        Err(Error::ForeignState)
     ));
     plant.reset().unwrap();
 }
@@ -159,10 +159,7 @@ fn malformed_xml_names_the_file_and_line() {
     });
     let err = Fmu::open(&bad).unwrap_err();
     let text = err.to_string();
-    assert!(
-        matches!(err, Error::Shared(fmi2_import::Error::Description { .. })),
-        "{text}"
-    );
+    assert!(matches!(err, Error::Description { .. }), "{text}");
     assert!(text.contains("bad.fmu/modelDescription.xml"), "{text}");
     assert!(text.contains("line"), "{text}");
 }

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use ftc::Gains;
 use ftc::gains::Envelope;
+use ftc::gains::GainsSource;
 use octorotor::PlantParams;
 use octorotor::authority::available_control_authority;
 use octorotor::geometry::PerRotor;
@@ -25,34 +26,39 @@ pub struct GainsInfo {
 }
 
 impl GainsInfo {
-    /// `--gains F` if given, else the controller FMU's `resources/gains.toml`, else the gains
-    /// compiled into `ftc` (what the FMU itself falls back to).
+    /// The gains the controller FMU runs with, by the FMU's own rule (`ftc::gains::locate`):
+    /// `--gains F` if given (the run passes it as `gains_file`), else the controller FMU's
+    /// bundled `resources/gains.toml`, else the gains compiled into `ftc` (what the FMU itself
+    /// falls back to) — read through `ftc`'s parser, from the resources directory the importer
+    /// gives the FMU.
     pub fn resolve(fmus: &ClosedLoopFmus, gains_file: Option<&PathBuf>) -> Result<Self> {
-        let (path, source) = match (gains_file, fmus.bundled_gains_file()) {
-            (Some(given), _) => (Some(given.clone()), given.display().to_string()),
-            (None, Some(inside)) => (
-                Some(inside),
-                format!(
-                    "{}: resources/gains.toml",
-                    fmus.controller().path().display()
-                ),
+        let controller = fmus.controller();
+        let located = ftc::gains::locate(
+            gains_file.map(PathBuf::as_path),
+            Some(controller.resource_dir()),
+            Gains::from_toml_str,
+        );
+        let (gains, source) = located.map_err(|failed| {
+            let (source, e) = *failed;
+            let path = match source {
+                GainsSource::Given(p) | GainsSource::Resources(p) => p,
+                GainsSource::Compiled(_) => PathBuf::from(ftc::gains::DEFAULT_GAINS_PATH),
+            };
+            anyhow::Error::new(e).context(format!("reading the gains file `{}`", path.display()))
+        })?;
+        let source = match source {
+            GainsSource::Given(path) => path.display().to_string(),
+            GainsSource::Resources(_) => format!(
+                "{}: resources/{}",
+                controller.path().display(),
+                ftc::gains::RESOURCE_NAME
             ),
-            (None, None) => (None, String::new()),
+            GainsSource::Compiled(_) => "bundled (ftc/gains/default.toml)".into(),
         };
-        match path {
-            Some(path) => {
-                let gains = Gains::from_file(&path)
-                    .with_context(|| format!("reading the gains file `{}`", path.display()))?;
-                Ok(GainsInfo {
-                    envelope: gains.envelope,
-                    source,
-                })
-            }
-            None => Ok(GainsInfo {
-                envelope: Gains::bundled().envelope,
-                source: "bundled (ftc/gains/default.toml)".into(),
-            }),
-        }
+        Ok(GainsInfo {
+            envelope: gains.envelope,
+            source,
+        })
     }
 }
 

@@ -253,11 +253,11 @@ impl FmuArgs {
                 FmiVersion::Fmi2
             };
             for fmu in [fmus.plant(), fmus.controller()] {
-                if fmu.version() != wanted {
+                if fmu.fmi_version() != wanted {
                     anyhow::bail!(
                         "--fmi {n}: `{}` is an {} FMU",
                         fmu.path().display(),
-                        fmu.version().name()
+                        fmu.fmi_version().name()
                     );
                 }
             }
@@ -357,7 +357,7 @@ fn paper(args: PaperArgs) -> Result<()> {
             .collect::<Result<_>>()?
     };
     let controllers = if args.controllers.is_empty() {
-        ControllerChoice::ALL.to_vec()
+        ControllerChoice::STUDY.to_vec()
     } else {
         args.controllers
             .iter()
@@ -375,7 +375,7 @@ fn paper(args: PaperArgs) -> Result<()> {
     };
     RunSpec {
         duration: options.duration,
-        ..RunSpec::new(Scenario::FaultFree, ControllerChoice::ALL[0])
+        ..RunSpec::new(Scenario::FaultFree, ControllerChoice::STUDY[0])
     }
     .validate()?;
     let fmus = args.fmus.open()?;

@@ -1,5 +1,6 @@
 //! The co-simulation master: the plant and controller FMUs — FMI 2.0 or FMI 3.0, each loaded
-//! through the C ABI by its importer ([`crate::fmus`]) — connected as
+//! through the C ABI by its importer and driven through `fmi_import`'s `CoSimFmu` / `Slave`
+//! traits ([`crate::fmus`]), with no per-standard code here — connected as
 //! [`sim::fmu_names::CONNECTIONS`] declares, stepped with a fixed communication step in the
 //! Gauss–Seidel order of SPEC §9.
 //!
@@ -10,20 +11,21 @@
 //! `sim::simulate` records); `doStep` the plant. Every value-reference and value array is
 //! allocated before the first step; the loop itself does not allocate. With FMI 3.0 a read is
 //! one `fmi3GetFloat64` of every output array and a write one `fmi3SetFloat64` per connected
-//! array; with FMI 2.0 one `fmi2GetReal` / `fmi2SetReal` of the scalars. A run either hands each
+//! array; with FMI 2.0 one `fmi2GetReal` of the recorded scalars and one `fmi2SetReal` per
+//! connected vector. A run either hands each
 //! sample to a sink as it is taken ([`ClosedLoopFmus::run_streaming`]: memory independent of the
 //! duration) or keeps them all ([`ClosedLoopFmus::run`], for the tests against the native loop).
 
 use std::ops::Range;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2_import::{Causality, Expected, VarType};
+use fmi_import::{Causality, Expected, VarType};
 use ftc::reference::paper_reference;
 use sim::fmu_names::{self, CONNECTIONS, CONTROLLER_OUTPUTS, PLANT_OUTPUTS, Side};
 use sim::{Sample, Termination, Trace};
 
-use crate::fmus::{FmiVersion, LoopFmu, Reader, Slave, Writer};
+use crate::fmus::{self, CoSimFmu, FmiVersion, LoopFmu, Reader, Slave, Writer};
 use crate::spec::RunSpec;
 
 /// What the loop reads from and writes to each FMU, resolved once per FMU pair.
@@ -79,7 +81,7 @@ fn inputs_of(to: Side) -> Result<Vec<(&'static str, usize, Range<usize>)>> {
 }
 
 impl Wiring {
-    fn resolve(plant: &LoopFmu, controller: &LoopFmu) -> Result<Self> {
+    fn resolve(plant: &dyn CoSimFmu, controller: &dyn CoSimFmu) -> Result<Self> {
         Ok(Wiring {
             plant_outputs: plant.reader(&PLANT_OUTPUTS)?,
             controller_outputs: controller.reader(&CONTROLLER_OUTPUTS)?,
@@ -119,7 +121,7 @@ const CONTROLLER_PARAMETERS: [(&str, VarType); 3] = [
     ("gains_file", VarType::String),
 ];
 
-fn check(fmu: &LoopFmu, side: Side, parameters: &[(String, VarType)]) -> Result<()> {
+fn check(fmu: &dyn CoSimFmu, side: Side, parameters: &[(String, VarType)]) -> Result<()> {
     let (inputs, outputs) = expected(side);
     let mut wanted: Vec<Expected<'_>> = Vec::new();
     wanted.extend(inputs.iter().map(|n| Expected::real_input(n)));
@@ -153,17 +155,17 @@ impl ClosedLoopFmus {
                     path.display()
                 );
             }
-            LoopFmu::open(path).with_context(|| format!("cannot open the {what} FMU"))
+            fmus::open(path).with_context(|| format!("cannot open the {what} FMU"))
         };
         let plant = open(plant, "plant")?;
         let controller = open(controller, "controller")?;
-        check(&plant, Side::Plant, &plant_parameter_checks())?;
+        check(&*plant, Side::Plant, &plant_parameter_checks())?;
         let controller_parameters: Vec<(String, VarType)> = CONTROLLER_PARAMETERS
             .iter()
             .map(|(n, t)| (n.to_string(), *t))
             .collect();
-        check(&controller, Side::Controller, &controller_parameters)?;
-        let wiring = Wiring::resolve(&plant, &controller)?;
+        check(&*controller, Side::Controller, &controller_parameters)?;
+        let wiring = Wiring::resolve(&*plant, &*controller)?;
         Ok(ClosedLoopFmus {
             plant,
             controller,
@@ -181,14 +183,8 @@ impl ClosedLoopFmus {
 
     /// The FMI version of the pair, when both FMUs have the same one.
     pub fn version(&self) -> Option<FmiVersion> {
-        let v = self.plant.version();
-        (v == self.controller.version()).then_some(v)
-    }
-
-    /// The gains file inside the controller FMU (`resources/gains.toml`), if it has one.
-    pub fn bundled_gains_file(&self) -> Option<PathBuf> {
-        let path = self.controller.unpacked_dir().join("resources/gains.toml");
-        path.is_file().then_some(path)
+        let v = self.plant.fmi_version();
+        (v == self.controller.fmi_version()).then_some(v)
     }
 
     /// Instantiates and initializes both FMUs for one run.
@@ -196,17 +192,20 @@ impl ClosedLoopFmus {
         spec.validate()?;
         check_grid(spec)?;
         let stop = spec.steps() as f64 * spec.step;
-        let mut plant = self.plant.instantiate("plant")?;
-        let mut controller = self.controller.instantiate("ftc")?;
-        plant
-            .set_parameters(stop, &spec.plant_parameters()?)
-            .context("setting the plant's parameters")?;
-        controller
-            .set_parameters(stop, &spec.controller_parameters())
-            .context("setting the controller's parameters")?;
+        let mut plant = fmus::instantiate(&*self.plant, "plant")?;
+        let mut controller = fmus::instantiate(&*self.controller, "ftc")?;
+        for (instance, parameters, what) in [
+            (&mut plant, spec.plant_parameters()?, "plant"),
+            (&mut controller, spec.controller_parameters(), "controller"),
+        ] {
+            instance.setup(None, 0.0, Some(stop))?;
+            instance
+                .set_parameters(&parameters)
+                .with_context(|| format!("setting the {what}'s parameters"))?;
+        }
         for (instance, what) in [(&mut plant, "plant"), (&mut controller, "controller")] {
             instance
-                .initialize(stop)
+                .initialize()
                 .with_context(|| format!("initializing the {what} FMU"))?;
         }
         let w = self.wiring.clone();
@@ -267,8 +266,8 @@ fn check_grid(spec: &RunSpec) -> Result<()> {
 /// Two initialized instances and the loop's preallocated arrays.
 pub struct Session {
     wiring: Wiring,
-    plant: Slave,
-    controller: Slave,
+    plant: Box<dyn Slave>,
+    controller: Box<dyn Slave>,
     plant_out: Vec<f64>,
     controller_out: Vec<f64>,
     step: f64,
@@ -307,28 +306,33 @@ impl Session {
         &mut self,
         sink: &mut dyn FnMut(&Sample) -> Result<()>,
     ) -> Result<Option<Termination>> {
-        let w = &mut self.wiring;
+        let w = &self.wiring;
         let h = self.step;
         // t_k = k h, as the native loop (SPEC §9): no drift from summing.
         let t = self.k as f64 * h;
         self.k += 1;
         self.plant.read(&w.plant_outputs, &mut self.plant_out)?;
-        self.controller
-            .write(&mut w.to_controller, &self.plant_out)?;
-        if let Err(message) = self.controller.do_step(t, h) {
-            return Ok(Some(Termination::NonFinite { t, message }));
+        self.controller.write(&w.to_controller, &self.plant_out)?;
+        if let Err(e) = self.controller.do_step(t, h) {
+            return Ok(Some(Termination::NonFinite {
+                t,
+                message: e.to_string(),
+            }));
         }
         self.controller
             .read(&w.controller_outputs, &mut self.controller_out)?;
-        self.plant.write(&mut w.to_plant, &self.controller_out)?;
+        self.plant.write(&w.to_plant, &self.controller_out)?;
         sink(&Sample {
             t,
             reference: paper_reference(t),
             plant: fmu_names::plant_outputs_from_values(&self.plant_out)?,
             controller: fmu_names::controller_outputs_from_values(&self.controller_out)?,
         })?;
-        if let Err(message) = self.plant.do_step(t, h) {
-            return Ok(Some(Termination::NonFinite { t: t + h, message }));
+        if let Err(e) = self.plant.do_step(t, h) {
+            return Ok(Some(Termination::NonFinite {
+                t: t + h,
+                message: e.to_string(),
+            }));
         }
         Ok(None)
     }

@@ -2,105 +2,29 @@
 //! file and the time grid — and the FMU parameter values that follow from it (through
 //! `sim::fmu_names`, the one mapping of a plant configuration to the FMU's names).
 
-use std::fmt;
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
-use ftc::ControllerKind;
 use octorotor::dynamics::State;
 use octorotor::{FaultConfig, PlantParams};
 use sim::Scenario;
 use sim::fmu_names::{self, ParameterValue};
 
-/// A value for an FMU variable, with its FMI type.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-    String(String),
-}
+/// A value for an FMU variable, with its FMI type (what the importers set).
+pub use fmi_import::Value;
 
-impl fmt::Display for Value {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Value::Real(v) => write!(f, "{v:?}"),
-            Value::Integer(v) => write!(f, "{v}"),
-            Value::Boolean(v) => write!(f, "{v}"),
-            Value::String(v) => write!(f, "{v:?}"),
-        }
+/// A plant parameter's value as the importers set it.
+fn value(v: ParameterValue) -> Value {
+    match v {
+        ParameterValue::Real(x) => Value::Real(x),
+        ParameterValue::Integer(i) => Value::Integer(i),
     }
 }
 
-impl From<ParameterValue> for Value {
-    fn from(v: ParameterValue) -> Self {
-        match v {
-            ParameterValue::Real(x) => Value::Real(x),
-            ParameterValue::Integer(i) => Value::Integer(i),
-        }
-    }
-}
-
-/// A controller of the study: one of the controller FMU's five codes, and whether the
-/// proposed law's sliding term is on (`proposed-nosmc` measures what it contributes).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct ControllerChoice {
-    pub kind: ControllerKind,
-    pub smc_enabled: bool,
-}
-
-impl ControllerChoice {
-    pub const fn new(kind: ControllerKind) -> Self {
-        Self {
-            kind,
-            smc_enabled: true,
-        }
-    }
-
-    /// Every controller the `paper` command compares: the five codes and `proposed-nosmc`.
-    pub const ALL: [ControllerChoice; 6] = [
-        Self::new(ControllerKind::Proposed),
-        ControllerChoice {
-            kind: ControllerKind::Proposed,
-            smc_enabled: false,
-        },
-        Self::new(ControllerKind::ProposedAugmented),
-        Self::new(ControllerKind::Ftc1),
-        Self::new(ControllerKind::Ftc2),
-        Self::new(ControllerKind::Nominal),
-    ];
-
-    pub fn name(&self) -> &'static str {
-        match (self.kind, self.smc_enabled) {
-            (ControllerKind::Proposed, false) => "proposed-nosmc",
-            (ControllerKind::ProposedAugmented, false) => "proposed-augmented-nosmc",
-            (kind, _) => kind.name(),
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL
-            .into_iter()
-            .chain([ControllerChoice {
-                kind: ControllerKind::ProposedAugmented,
-                smc_enabled: false,
-            }])
-            .find(|c| c.name() == name)
-    }
-
-    /// The names `from_name` accepts, for error messages.
-    pub fn names() -> Vec<&'static str> {
-        let mut names: Vec<&str> = Self::ALL.iter().map(|c| c.name()).collect();
-        names.push("proposed-augmented-nosmc");
-        names
-    }
-}
-
-impl fmt::Display for ControllerChoice {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
+/// A controller of the study: a variant of `ftc`'s one table of controllers (a kind, and
+/// whether the proposed law's sliding term is on: `proposed-nosmc` measures what it
+/// contributes). `ControllerChoice::STUDY` is what `paper` compares.
+pub type ControllerChoice = ftc::Variant;
 
 /// One closed-loop run through the FMUs.
 #[derive(Debug, Clone, PartialEq)]
@@ -161,7 +85,7 @@ impl RunSpec {
         let mut values: Vec<(String, Value)> =
             fmu_names::plant_parameters(&self.plant, &self.faults, &State::zeros())?
                 .into_iter()
-                .map(|(n, v)| (n, v.into()))
+                .map(|(n, v)| (n, value(v)))
                 .collect();
         apply_overrides(&mut values, &self.plant_overrides);
         Ok(values)
@@ -185,7 +109,7 @@ impl RunSpec {
             values.extend(
                 fmu_names::controller_physical_parameters(&self.plant)
                     .into_iter()
-                    .map(|(n, v)| (n, v.into())),
+                    .map(|(n, v)| (n, value(v))),
             );
         }
         if let Some(path) = &self.gains_file {
@@ -233,7 +157,8 @@ mod tests {
 
     #[test]
     fn controller_names_round_trip_and_nosmc_switches_only_the_sliding_term() {
-        for c in ControllerChoice::ALL {
+        use ftc::ControllerKind;
+        for c in ControllerChoice::EVERY {
             assert_eq!(ControllerChoice::from_name(c.name()), Some(c));
         }
         let nosmc = ControllerChoice::from_name("proposed-nosmc").unwrap();
@@ -248,6 +173,7 @@ mod tests {
 
     #[test]
     fn overrides_replace_the_scenarios_values_by_name() {
+        use ftc::ControllerKind;
         let mut spec = RunSpec::new(
             Scenario::ActuatorSensor,
             ControllerChoice::new(ControllerKind::Proposed),
@@ -261,6 +187,7 @@ mod tests {
 
     #[test]
     fn a_grid_without_a_step_is_refused() {
+        use ftc::ControllerKind;
         let mut spec = RunSpec::new(
             Scenario::FaultFree,
             ControllerChoice::new(ControllerKind::Nominal),

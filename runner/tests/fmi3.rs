@@ -47,7 +47,7 @@ fn metrics(dir: &Path) -> serde_json::Value {
 #[test]
 fn run_through_fmi3_equals_fmi2_bit_for_bit_for_every_controller() {
     let tmp = tempfile::tempdir().unwrap();
-    for c in ControllerChoice::ALL {
+    for c in ControllerChoice::STUDY {
         let (d2, d3) = (
             tmp.path().join(format!("{c}-2")),
             tmp.path().join(format!("{c}-3")),

@@ -66,7 +66,7 @@ fn the_fmu_loop_reproduces_the_native_loop_bit_for_bit_in_every_paper_scenario()
     let fmus = fmus();
     let mut checked = 0;
     for scenario in Scenario::PAPER {
-        for controller in ControllerChoice::ALL {
+        for controller in ControllerChoice::STUDY {
             let spec = RunSpec::new(scenario, controller);
             let through_fmus = fmus.run(&spec).expect("the FMU loop runs");
             let reference = native(&spec);
@@ -126,7 +126,7 @@ fn run_with_a_plant_file_reproduces_the_native_loop_on_that_airframe_bit_for_bit
         "the committed gains are for the committed plant file"
     );
     let fmus = fmus();
-    for controller in [ControllerChoice::ALL[0], ControllerChoice::ALL[4]] {
+    for controller in [ControllerChoice::STUDY[0], ControllerChoice::STUDY[4]] {
         let mut spec = RunSpec::new(Scenario::ActuatorSensor, controller);
         spec.plant = plant;
         spec.gains_file = Some(gains_path.clone());

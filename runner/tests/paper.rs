@@ -66,9 +66,9 @@ fn the_paper_study_writes_its_tables_figures_and_claims_from_the_runs() {
     assert_eq!(rows.len(), 18);
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     for (scenario, choice) in [
-        (Scenario::ActuatorSensor, ControllerChoice::ALL[0]),
-        (Scenario::Actuator, ControllerChoice::ALL[1]),
-        (Scenario::FaultFree, ControllerChoice::ALL[4]),
+        (Scenario::ActuatorSensor, ControllerChoice::STUDY[0]),
+        (Scenario::Actuator, ControllerChoice::STUDY[1]),
+        (Scenario::FaultFree, ControllerChoice::STUDY[4]),
     ] {
         let mut config = SimConfig::new(scenario, choice.kind, Gains::bundled());
         config.tunables = Tunables {

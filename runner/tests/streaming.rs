@@ -23,7 +23,7 @@ fn streamed_metrics_equal_the_buffered_ones_on_every_paper_run_through_the_fmus(
     let fmus = open();
     let gains = GainsInfo::resolve(&fmus, None).unwrap();
     for scenario in Scenario::PAPER {
-        for controller in ControllerChoice::ALL {
+        for controller in ControllerChoice::STUDY {
             let spec = RunSpec::new(scenario, controller);
             let buffered = evaluate(&fmus, &spec, &gains).unwrap();
             let mut seen = 0usize;

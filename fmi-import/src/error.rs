@@ -1,5 +1,7 @@
-//! Error types: one [`Error`] for loading and lookups, one [`CallError`] for an FMI call
-//! that returned a status worse than `fmi2Warning`, and the [`Status`] / [`Outcome`] pair.
+//! Error types of both importers: one [`Error`] for loading, lookups and the master's calls,
+//! one [`CallError`] for an FMI call that returned a status worse than Warning, and the
+//! [`Status`] / [`Outcome`] pair. FMI 2.0 and FMI 3.0 number their statuses alike (0..=4);
+//! a status is spelled after the function that returned it (`fmi3Error` for `fmi3DoStep`).
 
 use std::fmt;
 use std::path::PathBuf;
@@ -7,7 +9,7 @@ use std::path::PathBuf;
 use crate::description::{Causality, VarType};
 use crate::logging::LogMessage;
 
-/// An `fmi2Status` as returned by an FMU (or passed to its logger).
+/// A status as returned by an FMU (or passed to its logger): `fmi2Status` or `fmi3Status`.
 ///
 /// `Unknown` keeps a value outside the standard's enumeration: the ABI carries a C `int`,
 /// and a misbehaving FMU must not become undefined behaviour on our side.
@@ -106,15 +108,15 @@ pub struct CallError {
     pub function: &'static str,
     /// What it returned.
     pub status: Status,
-    /// The instance name given to `fmi2Instantiate`.
+    /// The instance name given to the instantiation.
     pub instance: String,
     /// Everything the FMU logged while this call ran, oldest first.
     pub messages: Vec<LogMessage>,
 }
 
 impl CallError {
-    /// `fmi2Discard`: the call did not take effect but the instance is usable (for
-    /// `fmi2DoStep`: the step was not completed, e.g. a smaller step may succeed).
+    /// Discard: the call did not take effect but the instance is usable (for a step: the step
+    /// was not completed, e.g. a smaller step may succeed).
     pub fn is_discard(&self) -> bool {
         self.status == Status::Discard
     }
@@ -176,23 +178,29 @@ pub enum DescriptionError {
         /// Its line.
         line: usize,
     },
-    /// `fmiVersion` is not `2.0`.
+    /// `fmiVersion` is not the importer's.
     #[error(
-        "line {line}: <fmiModelDescription fmiVersion=\"{found}\">: this importer reads FMI 2.0 only (fmiVersion=\"2.0\")"
+        "line {line}: <fmiModelDescription fmiVersion=\"{found}\">: this importer reads {standard} only (fmiVersion=\"{version}\")"
     )]
     UnsupportedVersion {
         /// The version found.
         found: String,
         /// Its line.
         line: usize,
+        /// The importer's standard ("FMI 2.0") and its `fmiVersion` ("2.0").
+        standard: &'static str,
+        #[allow(missing_docs)]
+        version: &'static str,
     },
     /// There is no `<CoSimulation>` element.
     #[error(
-        "model `{model_name}` has no <CoSimulation> element: it is not an FMI 2.0 Co-Simulation FMU"
+        "model `{model_name}` has no <CoSimulation> element: it is not an {standard} Co-Simulation FMU"
     )]
     NoCoSimulation {
         /// `modelName`.
         model_name: String,
+        /// The importer's standard.
+        standard: &'static str,
     },
     /// A required attribute is absent.
     #[error("line {line}: <{element}> lacks the required attribute `{attribute}`")]
@@ -241,7 +249,7 @@ pub enum DescriptionError {
 }
 
 /// One way an FMU's interface differs from what a caller expects; see
-/// [`ModelDescription::check_connections`](crate::ModelDescription::check_connections).
+/// [`CoSimFmu::check_connections`](crate::CoSimFmu::check_connections).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Mismatch {
     /// No variable of that name.
@@ -334,18 +342,18 @@ pub enum Error {
         /// The `.fmu` file.
         path: PathBuf,
     },
-    /// `modelDescription.xml` is malformed or not FMI 2.0 Co-Simulation.
+    /// `modelDescription.xml` is malformed or not of the importer's standard.
     #[error("{file}: {source}")]
     Description {
-        /// `<fmu>/modelDescription.xml` (or the file given to
-        /// [`ModelDescription::from_file`](crate::ModelDescription::from_file)).
+        /// `<fmu>/modelDescription.xml` (or the file a description was read from).
         file: String,
         /// What is wrong (boxed: it is large and rare).
         source: Box<DescriptionError>,
     },
     /// No binary for this platform.
     #[error(
-        "FMU `{fmu}` has no binary `{entry}` for this platform (model identifier `{model_identifier}`)"
+        "FMU `{fmu}` has no binary `{entry}` for this platform (model identifier `{model_identifier}`; the archive has {})",
+        if present.is_empty() { String::from("no binaries/ entries") } else { present.join(", ") }
     )]
     MissingBinary {
         /// The `.fmu` file.
@@ -354,6 +362,8 @@ pub enum Error {
         entry: String,
         /// `CoSimulation/@modelIdentifier`.
         model_identifier: String,
+        /// The platform folders the archive does have.
+        present: Vec<String>,
     },
     /// `dlopen` failed (the message says why: wrong architecture, undefined symbol, …).
     #[error("cannot load `{path}`: {source}")]
@@ -373,21 +383,22 @@ pub enum Error {
         /// Why it is required when it is one of the optional functions.
         reason: Option<&'static str>,
     },
-    /// The binary answers `fmi2GetVersion` / `fmi2GetTypesPlatform` with something other
-    /// than FMI 2.0 with the default types platform (the ABI this crate declares).
-    #[error("`{path}` is not an FMI 2.0 binary with the default types platform: {reason}")]
+    /// The binary answers its version query (`fmi2GetVersion`, `fmi2GetTypesPlatform`,
+    /// `fmi3GetVersion`) with something other than the ABI the importer declares.
+    #[error("`{path}` is not {expected}: {reason}")]
     IncompatibleBinary {
         /// The shared object.
         path: PathBuf,
+        /// What the importer loads ("an FMI 2.0 binary with the default types platform").
+        expected: &'static str,
         /// What it answered.
         reason: String,
     },
-    /// `fmi2Instantiate` returned NULL.
-    #[error(
-        "fmi2Instantiate(\"{instance}\") returned NULL{}",
-        fmt_messages(messages)
-    )]
+    /// The instantiation function returned NULL.
+    #[error("{function}(\"{instance}\") returned NULL{}", fmt_messages(messages))]
     Instantiate {
+        /// `fmi2Instantiate`, `fmi3InstantiateCoSimulation`.
+        function: &'static str,
         /// The instance name asked for.
         instance: String,
         /// What the FMU logged meanwhile.
@@ -425,7 +436,15 @@ pub enum Error {
         /// Up to three similar names.
         suggestions: Vec<String>,
     },
-    /// The variable exists with another type.
+    /// No variable with that value reference.
+    #[error("model `{model}` has no variable with value reference {vr}")]
+    UnknownValueReference {
+        /// The value reference.
+        vr: u32,
+        /// `modelName`.
+        model: String,
+    },
+    /// The variable exists with another type (in its standard's names).
     #[error("variable `{name}` of model `{model}` is {found}, not {expected}")]
     WrongType {
         /// The name.
@@ -433,9 +452,19 @@ pub enum Error {
         /// `modelName`.
         model: String,
         /// The type asked for.
-        expected: VarType,
+        expected: String,
         /// The declared type.
-        found: VarType,
+        found: String,
+    },
+    /// A parameter could not be set: its name and value, then why.
+    #[error("`{name}` = {value}")]
+    Parameter {
+        /// The parameter.
+        name: String,
+        /// The value given, as a user writes it.
+        value: String,
+        /// Why it was refused.
+        source: Box<Error>,
     },
     /// The FMU's interface differs from the expected connections (every difference listed).
     #[error(
@@ -448,7 +477,7 @@ pub enum Error {
         /// Every difference.
         mismatches: Vec<Mismatch>,
     },
-    /// An [`FmuState`](crate::FmuState) used with an instance that did not create it.
+    /// An [`FmuState`](crate::state::FmuState) used with an instance that did not create it.
     #[error("this FMU state belongs to another instance")]
     ForeignState,
     /// A string for the FMU contains a NUL byte.

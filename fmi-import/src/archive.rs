@@ -1,5 +1,5 @@
-//! Unpacking an `.fmu` (a zip archive) into a fresh temporary directory, and loading its binary.
-//! Public for `fmi3_import`: an FMI 3.0 archive is unpacked and loaded the same way.
+//! Unpacking an `.fmu` (a zip archive) into a fresh temporary directory, and loading its
+//! binary: the same for both standards, given the platform folder the importer loads.
 
 use std::borrow::Cow;
 use std::fs::File;
@@ -39,7 +39,7 @@ pub fn unpack(fmu: &Path, platform: &str) -> Result<TempDir, Error> {
     }
 
     let dir = tempfile::Builder::new()
-        .prefix("fmi2_import-")
+        .prefix("fmi_import-")
         .tempdir()
         .map_err(|source| Error::Io {
             path: std::env::temp_dir(),
@@ -130,7 +130,7 @@ pub fn fmi_version(fmu: &Path) -> Result<String, Error> {
 
 /// `dlopen` with `RTLD_NOW | RTLD_LOCAL`: unresolved symbols fail here, with the loader's
 /// message, rather than at the first call; the FMU's symbols stay out of the global scope
-/// so several FMUs (all exporting `fmi2DoStep`) cannot clash.
+/// so several FMUs (all exporting `fmi2DoStep` or `fmi3DoStep`) cannot clash.
 pub fn load(binary: &Path) -> Result<Library, Error> {
     let error = |source| Error::LoadLibrary {
         path: binary.to_owned(),
@@ -152,22 +152,6 @@ pub fn load(binary: &Path) -> Result<Library, Error> {
     }
 }
 
-/// The platform folder under `binaries/` for this build (FMI 2.0 §2.3 names:
-/// `linux64`, `darwin64`, `win64`, …).
-pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_64")) {
-    "linux64"
-} else if cfg!(all(target_os = "linux", target_arch = "x86")) {
-    "linux32"
-} else if cfg!(all(target_os = "macos", target_arch = "x86_64")) {
-    "darwin64"
-} else if cfg!(all(target_os = "windows", target_arch = "x86_64")) {
-    "win64"
-} else if cfg!(all(target_os = "windows", target_arch = "x86")) {
-    "win32"
-} else {
-    "unsupported-platform"
-};
-
 /// The shared-library suffix of this platform.
 pub const LIBRARY_SUFFIX: &str = if cfg!(target_os = "windows") {
     "dll"
@@ -178,8 +162,21 @@ pub const LIBRARY_SUFFIX: &str = if cfg!(target_os = "windows") {
 };
 
 /// `binaries/<platform>/<model_identifier>.<suffix>`, as an archive entry name.
-pub(crate) fn binary_entry(model_identifier: &str) -> String {
-    format!("binaries/{PLATFORM}/{model_identifier}.{LIBRARY_SUFFIX}")
+pub fn binary_entry(platform: &str, model_identifier: &str) -> String {
+    format!("binaries/{platform}/{model_identifier}.{LIBRARY_SUFFIX}")
+}
+
+/// The platform folders under an unpacked archive's `binaries/`, sorted (for the
+/// missing-binary message).
+pub fn platforms_in(dir: &Path) -> Vec<String> {
+    let mut found: Vec<String> = std::fs::read_dir(dir.join("binaries"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    found.sort();
+    found
 }
 
 /// An RFC 8089 `file:` URI for an absolute path, percent-encoding all but unreserved
@@ -219,8 +216,8 @@ mod tests {
 
     #[test]
     fn only_this_platforms_binaries_are_unpacked() {
-        let skipped = |p: &str| super::for_another_platform(Path::new(p), PLATFORM);
-        assert!(!skipped(&binary_entry("lag")));
+        let skipped = |p: &str| super::for_another_platform(Path::new(p), "linux64");
+        assert!(!skipped(&binary_entry("linux64", "lag")));
         assert!(skipped("binaries/plan9/lag.so"));
         assert!(!skipped("binaries"));
         assert!(!skipped("resources/binaries/x"));
@@ -230,8 +227,8 @@ mod tests {
     #[test]
     fn binary_entry_names_the_platform_folder() {
         assert_eq!(
-            binary_entry("lag"),
-            format!("binaries/{PLATFORM}/lag.{LIBRARY_SUFFIX}")
+            binary_entry("x86_64-linux", "lag"),
+            format!("binaries/x86_64-linux/lag.{LIBRARY_SUFFIX}")
         );
     }
 }
