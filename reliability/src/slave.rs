@@ -4,11 +4,13 @@
 //! loaded binary; statuses are returned as they come.
 //!
 //! [`Slave::new_in`] drives the FMI 3.0 ABI of the same binary instead, behind the same
-//! methods: references stay the FMI 2.0 element references (`y[3]`), and a call reads or
-//! writes the FMI 3.0 arrays that hold them (docs/fmi.md, "FMI 3.0") — so every case written
-//! for FMI 2.0 runs through FMI 3.0 unchanged.
+//! methods: every call goes through the standard's [`Face`](crate::face::Face), with no
+//! per-standard code here. References stay the FMI 2.0 element references (`y[3]`), and an FMI
+//! 3.0 call reads or writes the arrays that hold them (docs/fmi.md, "FMI 3.0") — so every case
+//! written for FMI 2.0 runs through FMI 3.0 unchanged.
 
 use crate::abi::{self, C};
+use crate::face::{self, Face};
 use crate::fmu::Loaded;
 use crate::fuzz::Std;
 use crate::log::{self, Entry, Sink};
@@ -18,6 +20,7 @@ use std::ffi::CString;
 /// One instance. Not `Sync`; `Send`, so each thread of the threads test owns its own.
 pub struct Slave<'a> {
     pub fmu: &'a Loaded,
+    face: Box<dyn Face + 'a>,
     c: C,
     sink: Box<Sink>,
     _callbacks: Box<CallbackFunctions>,
@@ -48,48 +51,16 @@ impl<'a> Slave<'a> {
         resources: Option<&str>,
         std: Std,
     ) -> Result<Self, String> {
+        let face = face::of(fmu, std);
         let sink = Box::<Sink>::default();
         let cb = Box::new(log::callbacks(&*sink, true));
         let name = CString::new(name).map_err(|e| e.to_string())?;
-        let guid = CString::new(fmu.guid.clone()).map_err(|e| e.to_string())?;
         let res = resources
             .map(CString::new)
             .transpose()
             .map_err(|e| e.to_string())?;
-        let path = res
-            .as_ref()
-            .map(|r| {
-                CString::new(
-                    r.to_bytes()
-                        .strip_prefix(b"file://")
-                        .unwrap_or(r.to_bytes()),
-                )
-            })
-            .transpose()
-            .map_err(|e| e.to_string())?;
-        let ptr = |s: &Option<CString>| s.as_ref().map_or(core::ptr::null(), |r| r.as_ptr());
         // SAFETY: valid strings and callbacks that outlive the instance.
-        let c = unsafe {
-            match std {
-                Std::Fmi2 => {
-                    (fmu.api.instantiate)(name.as_ptr(), 1, guid.as_ptr(), ptr(&res), &*cb, 0, 0)
-                }
-                Std::Fmi3 => (fmu.api3.instantiate_co_simulation)(
-                    name.as_ptr(),
-                    guid.as_ptr(),
-                    ptr(&path),
-                    0,
-                    0,
-                    0,
-                    0,
-                    core::ptr::null(),
-                    0,
-                    &*sink as *const Sink as *mut core::ffi::c_void,
-                    Some(log::fmi3_log_message),
-                    None,
-                ),
-            }
-        };
+        let c = unsafe { face.instantiate(&name, res.as_deref(), &sink, &cb) };
         if c.is_null() {
             return Err(format!(
                 "{std:?}: instantiation returned NULL: {:?}",
@@ -98,6 +69,7 @@ impl<'a> Slave<'a> {
         }
         Ok(Slave {
             fmu,
+            face,
             c,
             sink,
             _callbacks: cb,
@@ -130,7 +102,7 @@ impl<'a> Slave<'a> {
         }
     }
 
-    /// SetupExperiment (no tolerance, no stop time), EnterInitializationMode, the parameters
+    /// The experiment (no tolerance, no stop time), EnterInitializationMode, the parameters
     /// (Reals, then Integers), ExitInitializationMode.
     pub fn initialize(
         &mut self,
@@ -138,17 +110,9 @@ impl<'a> Slave<'a> {
         reals: &[(&str, f64)],
         integers: &[(&str, i32)],
     ) -> Result<(), String> {
-        // SAFETY (all calls below): `self.c` is live.
-        if self.std == Std::Fmi3 {
-            let r =
-                unsafe { (self.fmu.api3.enter_initialization_mode)(self.c, 0, 0.0, start, 0, 0.0) };
-            self.check("fmi3EnterInitializationMode", r)?;
-        } else {
-            let r = unsafe { (self.fmu.api.setup_experiment)(self.c, 0, 0.0, start, 0, 0.0) };
-            self.check("fmi2SetupExperiment", r)?;
-            let r = unsafe { (self.fmu.api.enter_initialization_mode)(self.c) };
-            self.check("fmi2EnterInitializationMode", r)?;
-        }
+        // SAFETY (all calls below): `self.c` is live, made by this face.
+        unsafe { self.face.enter_initialization(self.c, start) }
+            .or_else(|(what, r)| self.check(what, r))?;
         for (name, x) in reals {
             let r = self.set_real(self.fmu.vr(name), *x);
             self.check(&format!("set Real {name} = {x}"), r)?;
@@ -157,7 +121,7 @@ impl<'a> Slave<'a> {
             let r = self.set_integer(self.fmu.vr(name), *x);
             self.check(&format!("set Integer {name} = {x}"), r)?;
         }
-        let r = unsafe { self.fmu.abi(self.std).exit_initialization_mode(self.c) };
+        let r = unsafe { self.face.shared().exit_initialization_mode(self.c) };
         self.check("ExitInitializationMode", r)?;
         self.time = start;
         self.last_successful = start;
@@ -166,27 +130,16 @@ impl<'a> Slave<'a> {
 
     /// One scalar Integer (an Int32 in FMI 3.0).
     pub fn set_integer(&mut self, vr: u32, x: i32) -> i32 {
-        // SAFETY: `self.c` is live; one reference and one value.
-        unsafe {
-            match self.std {
-                Std::Fmi2 => (self.fmu.api.set_integer)(self.c, &vr, 1, &x),
-                Std::Fmi3 => (self.fmu.api3.set_int32)(self.c, &vr, 1, &x, 1),
-            }
-        }
+        // SAFETY: `self.c` is live.
+        unsafe { self.face.set_integer(self.c, vr, x) }
     }
 
-    /// `fmi2SetString` of one variable by name.
+    /// One String by name.
     pub fn set_string(&mut self, name: &str, text: &str) -> Result<(), String> {
         let vr = self.fmu.vr(name);
         let text = CString::new(text).map_err(|e| e.to_string())?;
-        let p = text.as_ptr();
-        // SAFETY: `self.c` is live; one vr and one NUL-terminated string.
-        let r = unsafe {
-            match self.std {
-                Std::Fmi2 => (self.fmu.api.set_string)(self.c, &vr, 1, &p),
-                Std::Fmi3 => (self.fmu.api3.set_string)(self.c, &vr, 1, &p, 1),
-            }
-        };
+        // SAFETY: `self.c` is live.
+        let r = unsafe { self.face.set_string(self.c, vr, &text) };
         self.check(&format!("set String {name}"), r)
     }
 
@@ -194,89 +147,16 @@ impl<'a> Slave<'a> {
         self.set_reals(&[vr], &[x])
     }
 
-    /// Set Reals by element reference. FMI 3.0: one fmi3SetFloat64 of every array touched,
-    /// the elements not given keeping their current values (read first: so a partial array
-    /// can only be set where reads are allowed).
+    /// Set Reals by element reference (FMI 3.0: the arrays holding them).
     pub fn set_reals(&mut self, vrs: &[u32], xs: &[f64]) -> i32 {
-        assert_eq!(vrs.len(), xs.len());
-        if self.std == Std::Fmi2 {
-            return unsafe {
-                (self.fmu.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), xs.as_ptr())
-            };
-        }
-        let (refs, mut values, places) = self.arrays_of(vrs);
-        let partial = places.iter().any(|p| p.is_none()) || values.len() != vrs.len();
-        if partial {
-            let r = self.read_arrays(&refs, &mut values);
-            if r != abi::OK {
-                return r;
-            }
-        }
-        for ((vr, x), place) in vrs.iter().zip(xs).zip(&places) {
-            let k = place.unwrap_or_else(|| panic!("vr {vr} is no FMI 3.0 element"));
-            values[k] = *x;
-        }
-        self.arrays_call(&refs, &mut values, true)
+        // SAFETY: `self.c` is live.
+        unsafe { self.face.set_reals(self.c, vrs, xs) }
     }
 
+    /// Read Reals by element reference (FMI 3.0: the arrays holding them).
     pub fn get_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> i32 {
-        assert_eq!(vrs.len(), out.len());
-        if self.std == Std::Fmi2 {
-            return unsafe {
-                (self.fmu.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-            };
-        }
-        let (refs, mut values, places) = self.arrays_of(vrs);
-        let r = self.read_arrays(&refs, &mut values);
-        if r == abi::OK {
-            for (o, place) in out.iter_mut().zip(&places) {
-                *o = values[place.expect("an FMI 3.0 element")];
-            }
-        }
-        r
-    }
-
-    /// FMI 3.0: the arrays holding the elements `vrs` (each once, in order of first use), a
-    /// buffer for all their values, and each element's place in it (None: not an element).
-    fn arrays_of(&self, vrs: &[u32]) -> (Vec<u32>, Vec<f64>, Vec<Option<usize>>) {
-        let mut refs: Vec<u32> = Vec::new();
-        let mut starts: Vec<usize> = Vec::new();
-        let mut total = 0;
-        let places = vrs
-            .iter()
-            .map(|vr| {
-                let (var, k) = self.fmu.array_of(*vr)?;
-                let i = match refs.iter().position(|r| *r == var.vr) {
-                    Some(i) => i,
-                    None => {
-                        refs.push(var.vr);
-                        starts.push(total);
-                        total += var.elements.len();
-                        refs.len() - 1
-                    }
-                };
-                Some(starts[i] + k)
-            })
-            .collect();
-        (refs, vec![f64::NAN; total], places)
-    }
-
-    fn read_arrays(&mut self, refs: &[u32], values: &mut [f64]) -> i32 {
-        self.arrays_call(refs, values, false)
-    }
-
-    /// fmi3GetFloat64 (`set` false) or fmi3SetFloat64 of the whole arrays `refs`.
-    fn arrays_call(&mut self, refs: &[u32], values: &mut [f64], set: bool) -> i32 {
-        let a = &self.fmu.api3;
-        let (r, n, p, nv) = (refs.as_ptr(), refs.len(), values.as_mut_ptr(), values.len());
-        // SAFETY: `self.c` is live; `values` holds the arrays' total size.
-        unsafe {
-            if set {
-                (a.set_float64)(self.c, r, n, p, nv)
-            } else {
-                (a.get_float64)(self.c, r, n, p, nv)
-            }
-        }
+        // SAFETY: `self.c` is live.
+        unsafe { self.face.get_reals(self.c, vrs, out) }
     }
 
     /// One Real by name (panics on a non-OK status).
@@ -287,60 +167,36 @@ impl<'a> Slave<'a> {
         x[0]
     }
 
-    /// `fmi2DoStep(t, h)` at the master's time; on fmi2OK the time advances to t_k+1 given by
-    /// the caller (`next`), so a master can use t_k = k h.
+    /// A step `(t, h)` at the master's time; on OK the time advances to t_k+1 given by the
+    /// caller (`next`), so a master can use t_k = k h.
     pub fn step_to(&mut self, h: f64, next: f64) -> i32 {
-        let r = match self.std {
-            Std::Fmi2 => unsafe { (self.fmu.api.do_step)(self.c, self.time, h, 1) },
-            Std::Fmi3 => {
-                let (mut event, mut terminate, mut early) = (0u8, 0u8, 0u8);
-                let mut last = f64::NAN;
-                let r = unsafe {
-                    (self.fmu.api3.do_step)(
-                        self.c,
-                        self.time,
-                        h,
-                        1,
-                        &mut event,
-                        &mut terminate,
-                        &mut early,
-                        &mut last,
-                    )
-                };
-                assert_eq!(
-                    (event, early),
-                    (0, 0),
-                    "fmi3DoStep: an event or early return"
-                );
-                self.last_successful = last;
-                r
-            }
-        };
+        // SAFETY: `self.c` is live.
+        let (r, last) = unsafe { self.face.do_step(self.c, self.time, h) };
+        if let Some(last) = last {
+            self.last_successful = last;
+        }
         if r == abi::OK {
             self.time = next;
         }
         r
     }
 
-    /// `fmi2DoStep(t, h)`, t += h on fmi2OK.
+    /// A step, t += h on OK.
     pub fn step(&mut self, h: f64) -> i32 {
         let next = self.time + h;
         self.step_to(h, next)
     }
 
-    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`; FMI 3.0: the last step's
+    /// `lastSuccessfulTime`.
     pub fn last_successful_time(&mut self) -> (i32, f64) {
-        if self.std == Std::Fmi3 {
-            return (abi::OK, self.last_successful);
-        }
-        let mut t = f64::NAN;
-        let r = unsafe { (self.fmu.api.get_real_status)(self.c, 2, &mut t) };
-        (r, t)
+        // SAFETY: `self.c` is live.
+        unsafe { self.face.last_successful_time(self.c) }.unwrap_or((abi::OK, self.last_successful))
     }
 
     /// The serialized FMUstate (get, serialize, free).
     pub fn state_bytes(&mut self) -> Result<Vec<u8>, String> {
-        let api = self.fmu.abi(self.std);
+        let api = self.face.shared();
         let mut s = core::ptr::null_mut();
         // SAFETY (all four): `self.c` is live; the pointers are valid locals.
         self.check("GetFMUState", unsafe { api.get_fmu_state(self.c, &mut s) })?;
@@ -367,6 +223,6 @@ impl<'a> Slave<'a> {
 impl Drop for Slave<'_> {
     fn drop(&mut self) {
         // SAFETY: live, not used again.
-        unsafe { self.fmu.abi(self.std).free_instance(self.c) }
+        unsafe { self.face.shared().free_instance(self.c) }
     }
 }

@@ -9,15 +9,9 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use serde_json::Value;
 
-/// The study's six controllers: the platform stages (Wine, qemu) run `actuator_sensor` with each.
-pub const CONTROLLERS: [&str; 6] = [
-    "proposed",
-    "proposed-nosmc",
-    "proposed-augmented",
-    "ftc1",
-    "ftc2",
-    "nominal",
-];
+/// The study's controllers (`ftc::Variant::STUDY`, the one table of controllers): the platform
+/// stages (Wine, qemu) run `actuator_sensor` with each.
+pub const CONTROLLERS: [&str; ftc::Variant::STUDY_LEN] = ftc::Variant::STUDY_NAMES;
 
 /// The `octoftc` arguments of a platform stage's run: `actuator_sensor` with `controller`,
 /// metrics only.

@@ -6,8 +6,8 @@
 //!    [`crate::cross`] like the Windows binaries.
 //! 2. Each shipped aarch64 `.so` is an AArch64 ELF shared object (its header's `e_machine`) that
 //!    needs only glibc's libraries ([`SYSTEM_LIBRARIES`], read with the cross `readelf -d`).
-//! 3. Under `qemu-aarch64 -L /usr/aarch64-linux-gnu` (cargo's target runner): the `fmi2` and
-//!    `fmi3` crates' unit tests, and the `paths` and hostile-input tests of `reliability`
+//! 3. Under `qemu-aarch64 -L /usr/aarch64-linux-gnu` (cargo's target runner): the `fmi-core`,
+//!    `fmi2` and `fmi3` crates' unit tests, and the `paths` and hostile-input tests of `reliability`
 //!    through the shipped aarch64 `.so` files (`OCTOFTC_PLANT_SO` / `OCTOFTC_FTC_SO`).
 //! 4. The aarch64 `octoftc run` of `actuator_sensor` with every controller, and one `octoftc
 //!    paper`, through the FMI 3.0 archives (so their `aarch64-linux` binaries), each against the
@@ -176,6 +176,7 @@ pub fn run(root: &Path) -> Result<()> {
     // The aarch64 builds of the unit and ABI tests, run by cargo through qemu.
     let tests_started = Instant::now();
     for (package, tests) in [
+        ("fmi-core", &["--lib"][..]),
         ("fmi2", &["--lib"][..]),
         ("fmi3", &["--lib"][..]),
         ("reliability", &["--test", "paths", "--test", "hostile"][..]),
@@ -192,7 +193,7 @@ pub fn run(root: &Path) -> Result<()> {
             .with_context(|| format!("the aarch64 build of {package}'s tests {tests:?}"))?;
     }
     println!(
-        "qemu tests: fmi2 and fmi3 unit tests, reliability paths + hostile through the aarch64 .so files passed under qemu-aarch64 ({:.0} s)",
+        "qemu tests: fmi-core, fmi2 and fmi3 unit tests, reliability paths + hostile through the aarch64 .so files passed under qemu-aarch64 ({:.0} s)",
         tests_started.elapsed().as_secs_f64()
     );
 

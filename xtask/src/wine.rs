@@ -7,8 +7,8 @@
 //!    ([`SYSTEM_DLLS`], read with the cross binutils' `objdump -p`).
 //! 3. A Wine server of its own (its own prefix under `target/wine`), started in the foreground
 //!    and stopped by its pid on every way out ([`crate::owned`]).
-//! 4. Under Wine: the `fmi2` crate's unit tests (the URI decoding among them, now with the
-//!    Windows convention as the host's), the `paths` test (gains_file as `C:\…`, `C:/…`,
+//! 4. Under Wine: the `fmi-core` and `fmi2` crates' unit tests (the URI decoding among them,
+//!    now with the Windows convention as the host's), the `paths` test (gains_file as `C:\…`, `C:/…`,
 //!    `file:///C:/…`; a resource location under a folder with spaces and non-ASCII letters)
 //!    and the hostile-input cases through the win64 DLLs; the seeded call-sequence fuzzer
 //!    against the win64 DLLs, 0 violations.
@@ -225,6 +225,7 @@ pub fn run(root: &Path) -> Result<()> {
 
     // The Windows builds of the unit and ABI tests, run by cargo through Wine.
     for (package, tests) in [
+        ("fmi-core", &["--lib"][..]),
         ("fmi2", &["--lib"][..]),
         ("reliability", &["--test", "paths", "--test", "hostile"][..]),
     ] {
