@@ -14,7 +14,7 @@
 use std::fmt;
 
 use anyhow::{Result, bail};
-use fmi2_import::{Causality, VarType};
+use fmi_import::{Causality, VarType};
 use octorotor::names::edit_distance;
 
 use crate::fmus::{LoopFmu, VarInfo};
