@@ -106,10 +106,17 @@ fn the_native_trace_columns_are_the_controller_outputs_in_value_reference_order(
 
 #[test]
 fn the_plant_parameters_it_takes_carry_the_plant_fmus_names_and_types() {
-    for (name, value) in fmu_names::physical_parameters(&PlantParams::default()) {
-        if name == "tau_motor" {
-            continue; // the design model has an ideal motor (SPEC §3)
-        }
+    // Which rows the controller takes is the interface's (`fmu_interface`'s physical rows, whose
+    // own test names the ones it leaves out); here: each it takes is the plant's, as the plant
+    // declares it, and is in this FMU's table that way.
+    let plant = fmu_names::physical_parameters(&PlantParams::default());
+    let taken = fmu_names::controller_physical_parameters(&PlantParams::default());
+    assert!(!taken.is_empty());
+    for (name, value) in taken {
+        assert!(
+            plant.contains(&(name.clone(), value)),
+            "{name} = {value:?} is not a plant parameter of that name, type and default"
+        );
         let v = variable(&name);
         assert_eq!(v.causality, Causality::Parameter, "{name}");
         match value {
