@@ -9,10 +9,12 @@
 //! arrays of rows. The file is written atomically (temporary file in the same directory, then rename), so a reader never sees a
 //! partial file.
 
-use std::io::Write;
+#[cfg(feature = "std")]
 use std::path::{Path, PathBuf};
 
+#[cfg(feature = "std")]
 use nalgebra::{DMatrix, SMatrix};
+#[cfg(feature = "std")]
 use octorotor::PlantParams;
 use serde::{Deserialize, Serialize};
 
@@ -77,6 +79,7 @@ impl Default for Envelope {
     }
 }
 
+#[cfg(feature = "std")]
 /// Gains of one observer design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -121,6 +124,7 @@ impl Default for Ftc1Gains {
     }
 }
 
+#[cfg(feature = "std")]
 /// What one LMI solve (or design step) reported.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -135,6 +139,7 @@ pub struct LmiReport {
     pub solve_time_s: f64,
 }
 
+#[cfg(feature = "std")]
 /// The solver (or method) that produced the gains.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -228,6 +233,7 @@ impl Default for DesignChoices {
     }
 }
 
+#[cfg(feature = "std")]
 /// The Lyapunov certificate of one observer design: P₁ (Y₁ = P₁ L is recovered from L).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -241,6 +247,7 @@ pub struct ObserverCertificate {
     pub eta: Option<f64>,
 }
 
+#[cfg(feature = "std")]
 /// The certificate of one state feedback: Q = P₂⁻¹ (W = K Q is recovered from the gain).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -253,6 +260,7 @@ pub struct FeedbackCertificate {
     pub bound: f64,
 }
 
+#[cfg(feature = "std")]
 /// Every certificate the file's LMIs need.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -264,6 +272,7 @@ pub struct Certificates {
     pub k_inf: FeedbackCertificate,
 }
 
+#[cfg(feature = "std")]
 /// The two observer designs' gains.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -272,6 +281,7 @@ pub struct ObserverSet {
     pub augmented: ObserverGains,
 }
 
+#[cfg(feature = "std")]
 /// FTC-II's H∞ state feedback.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -283,6 +293,7 @@ pub struct Ftc2Gains {
     pub gamma_inf: Option<f64>,
 }
 
+#[cfg(feature = "std")]
 /// The whole gains file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -319,6 +330,7 @@ pub struct Gains {
     pub certificate: Certificates,
 }
 
+#[cfg(feature = "std")]
 /// Why a gains file was rejected. Every variant names the file field concerned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GainsError {
@@ -345,6 +357,7 @@ pub enum GainsError {
     },
 }
 
+#[cfg(feature = "std")]
 /// Converts a row-major nested vector to a fixed-size matrix, naming the field on a wrong shape.
 pub fn fixed_matrix<const R: usize, const C: usize>(
     field: &str,
@@ -365,6 +378,7 @@ pub fn fixed_matrix<const R: usize, const C: usize>(
     Ok(SMatrix::from_fn(|i, j| rows[i][j]))
 }
 
+#[cfg(feature = "std")]
 /// Converts a row-major nested vector to a dynamic matrix with the expected shape.
 pub fn dynamic_matrix(
     field: &str,
@@ -385,6 +399,7 @@ pub fn dynamic_matrix(
     }))
 }
 
+#[cfg(feature = "std")]
 /// Row-major nested vector of a matrix (for writing).
 pub fn rows_of<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
     m: &nalgebra::Matrix<f64, R, C, S>,
@@ -394,6 +409,7 @@ pub fn rows_of<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, 
         .collect()
 }
 
+#[cfg(feature = "std")]
 fn finite(field: &str, values: impl IntoIterator<Item = f64>) -> Result<(), GainsError> {
     if values.into_iter().all(f64::is_finite) {
         Ok(())
@@ -405,6 +421,7 @@ fn finite(field: &str, values: impl IntoIterator<Item = f64>) -> Result<(), Gain
     }
 }
 
+#[cfg(feature = "std")]
 fn positive(field: &str, values: &[f64]) -> Result<(), GainsError> {
     match values.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
         None => Ok(()),
@@ -415,6 +432,7 @@ fn positive(field: &str, values: &[f64]) -> Result<(), GainsError> {
     }
 }
 
+#[cfg(feature = "std")]
 impl ObserverGains {
     /// Checks shapes and signs; `section` is e.g. "observer.partitioned".
     pub fn validate(&self, section: &str, design: ObserverDesign) -> Result<(), GainsError> {
@@ -440,6 +458,7 @@ impl ObserverGains {
     }
 }
 
+#[cfg(feature = "std")]
 impl GainsError {
     /// The error of parsing text read from `path` ([`Gains::from_toml_str`] names no file).
     pub fn in_file(self, path: &Path) -> Self {
@@ -453,35 +472,26 @@ impl GainsError {
     }
 }
 
+#[cfg(feature = "std")]
 /// The largest gains file read (bytes): the committed one is 26 kB.
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
+#[cfg(feature = "std")]
 /// The text of a gains file: a regular file of at most [`MAX_FILE_BYTES`], in UTF-8. The path
 /// comes from an FMU parameter, i.e. from whatever master loads the FMU: `/dev/zero` used to be
 /// read until the host ran out of memory, and a FIFO would block the read forever
 /// (docs/reliability.md, F6). Checking the kind first means a FIFO is never opened.
 pub fn read_file(path: &Path) -> Result<String, GainsError> {
-    use std::io::Read as _;
-    let fail = |message: String| GainsError::File {
+    safe_files::read_bounded(path, MAX_FILE_BYTES).map_err(|e| GainsError::File {
         path: path.display().to_string(),
-        message,
-    };
-    let meta = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
-    if !meta.is_file() {
-        return Err(fail("not a regular file".into()));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(|e| fail(e.to_string()))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(fail(format!(
-            "larger than {MAX_FILE_BYTES} bytes: not a gains file"
-        )));
-    }
-    String::from_utf8(bytes).map_err(|_| fail("not UTF-8 text".into()))
+        message: match e {
+            safe_files::ReadError::TooLarge(_) => format!("{e}: not a gains file"),
+            e => e.to_string(),
+        },
+    })
 }
 
+#[cfg(feature = "std")]
 impl Gains {
     /// Reads ([`read_file`]), parses and validates a gains file.
     pub fn from_file(path: &Path) -> Result<Self, GainsError> {
@@ -653,38 +663,19 @@ impl Gains {
     }
 }
 
-/// Writes `bytes` to `path` atomically (temporary sibling + fsync + rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let name = path.file_name().ok_or_else(|| {
-        std::io::Error::new(std::io::ErrorKind::InvalidInput, "path has no file name")
-    })?;
-    let temp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut file = std::fs::File::create(&temp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
-}
+#[cfg(feature = "std")]
+/// Writes `bytes` to `path` atomically (temporary sibling + fsync + rename; `safe_files`).
+pub use safe_files::write_atomic;
 
+#[cfg(feature = "std")]
 /// Path of the committed default gains file, relative to the workspace root.
 pub const DEFAULT_GAINS_PATH: &str = "ftc/gains/default.toml";
 
+#[cfg(feature = "std")]
 /// The committed default gains file's text, compiled in.
 pub const DEFAULT_GAINS_TOML: &str = include_str!("../gains/default.toml");
 
+#[cfg(feature = "std")]
 impl Gains {
     /// The committed default gains (the controller FMU bundles the same file in `resources/`).
     pub fn bundled() -> Self {
@@ -696,6 +687,7 @@ impl Gains {
 /// [`DEFAULT_GAINS_PATH`]).
 pub const RESOURCE_NAME: &str = "gains.toml";
 
+#[cfg(feature = "std")]
 /// Where a controller's gains came from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum GainsSource {
@@ -707,6 +699,7 @@ pub enum GainsSource {
     Compiled(Fallback),
 }
 
+#[cfg(feature = "std")]
 /// Why the compiled-in gains were used.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Fallback {
@@ -723,6 +716,7 @@ pub enum Fallback {
 /// bundled file that reads but does not parse is an error, not a silent fallback; the error
 /// comes with the source it is of (boxed: errors are rare, the result is large). `parse` is the parser (the FMU passes its per-process cache
 /// of [`Gains::from_toml_str`]).
+#[cfg(feature = "std")]
 pub fn locate(
     given: Option<&Path>,
     resource_dir: Option<&Path>,

@@ -287,3 +287,304 @@ fn an_absurd_control_decay_rate_names_the_controller_lmi() {
         "controller F",
     );
 }
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/systems")
+}
+
+#[test]
+fn system_design_and_verify_work_at_the_defaults_and_write_a_named_gains_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fj.toml");
+    let system = examples().join("flexible_joint.toml");
+    let doc = json(&synth(&[
+        "design",
+        "--system",
+        system.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(doc["verification_passed"], true);
+    assert_eq!(doc["gamma_method"], "interval");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("system_hash = \"sha256:"), "{text}");
+    let v = json(&synth(&[
+        "verify",
+        "--system",
+        system.to_str().unwrap(),
+        "--gains",
+        out.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(v["passed"], true);
+    // Gains verified against another system: refused, naming both hashes.
+    let other = synth(&[
+        "verify",
+        "--system",
+        examples().join("robot_arm.toml").to_str().unwrap(),
+        "--gains",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!other.status.success());
+    assert!(
+        stderr(&other).contains("made for system `flexible_joint`"),
+        "{}",
+        stderr(&other)
+    );
+}
+
+#[test]
+fn analyze_refuses_both_positions_faulty_naming_the_channels_and_the_zeros() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(examples().join("flexible_joint.toml"))
+        .unwrap()
+        .replace(
+            r#"clean = { names = ["omega_m", "theta_l"], C = [[0, 1, 0, 0], [0, 0, 1, 0]] }"#,
+            r#"clean = { names = ["omega_m"], C = [[0, 1, 0, 0]] }"#,
+        )
+        .replace(
+            r#"faulty = { names = ["theta_m"], C = [[1, 0, 0, 0]] }"#,
+            r#"faulty = { names = ["theta_m", "theta_l"], C = [[1, 0, 0, 0], [0, 0, 1, 0]] }"#,
+        );
+    let path = dir.path().join("both.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = synth(&["analyze", "--system", path.to_str().unwrap(), "--json"]);
+    assert!(!out.status.success());
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let zeros = doc["structure"]["invariant_zeros"].as_array().unwrap();
+    let at = |re: f64, im: f64| {
+        zeros.iter().any(|z| {
+            (z["re"].as_f64().unwrap() - re).abs() < 1e-6
+                && (z["im"].as_f64().unwrap() - im).abs() < 0.05
+        })
+    };
+    assert!(at(0.0, 0.0) && at(0.0, 4.4) && at(0.0, -4.4), "{zeros:?}");
+    let err = stderr(&out);
+    assert!(
+        err.contains("sensor theta_m, sensor theta_l cannot be told apart"),
+        "{err}"
+    );
+    assert!(
+        err.contains("actuator u, sensor theta_l cannot be told apart"),
+        "{err}"
+    );
+    let gains = dir.path().join("g.toml");
+    let design = synth(&[
+        "design",
+        "--system",
+        path.to_str().unwrap(),
+        "--out",
+        gains.to_str().unwrap(),
+    ]);
+    assert!(!design.status.success());
+    assert!(stderr(&design).contains("refuses"), "{}", stderr(&design));
+    assert!(!gains.exists(), "nothing written on failure");
+}
+
+/// A system file with `edit` applied to the flexible joint must fail `analyze` and `design`
+/// naming `needle`, and write nothing.
+fn system_fails_naming(edit: impl Fn(&str) -> String, needle: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let text = edit(&std::fs::read_to_string(examples().join("flexible_joint.toml")).unwrap());
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let gains = dir.path().join("g.toml");
+    for args in [
+        vec!["analyze", "--system", path.to_str().unwrap()],
+        vec![
+            "design",
+            "--system",
+            path.to_str().unwrap(),
+            "--out",
+            gains.to_str().unwrap(),
+        ],
+    ] {
+        let out = synth(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
+    }
+    assert!(!gains.exists());
+}
+
+#[test]
+fn bad_system_files_are_named_by_key_and_value() {
+    // A row of the wrong length, a wrong number of rows.
+    system_fails_naming(
+        |t| t.replace("[19.5, 0, -19.5, 0]", "[19.5, 0, -19.5]"),
+        "`A[4]`: has 3 entries, expected 4",
+    );
+    system_fails_naming(
+        |t| t.replace("B = [[0], [21.6], [0], [0]]", "B = [[0], [21.6], [0]]"),
+        "`B`: has 3 rows, expected 4 (one per state)",
+    );
+    // An expression that does not parse, or names an unknown state (nearest name, column).
+    system_fails_naming(
+        |t| t.replace("-3.33 * sin(theta_l)", "-3.33 * sin(theta_l"),
+        "column",
+    );
+    system_fails_naming(
+        |t| t.replace("-3.33 * sin(theta_l)", "-3.33 * sin(theta_1)"),
+        "unknown name `theta_1` at column 13 (nearest: `theta_l`)",
+    );
+    // A non-finite number; a reversed box bound; an unknown key.
+    system_fails_naming(
+        |t| t.replace("-48.6, -1.25", "-48.6, nan"),
+        "`A[2][2]`: NaN is not a finite number",
+    );
+    system_fails_naming(
+        |t| format!("{t}\n[lipschitz]\nbox = {{ theta_l = [3.2, -3.2] }}\n"),
+        "`lipschitz.box.theta_l`: [3.2, -3.2] is reversed",
+    );
+    system_fails_naming(
+        |t| t.replace("[faults]", "[faults]\nsensor = 1"),
+        "`faults.sensor`: unknown key",
+    );
+    // A given γ that the Jacobian violates, named at the point.
+    system_fails_naming(
+        |t| format!("{t}\n[lipschitz]\ngamma = 3.0\nbox = {{ theta_l = [-3.2, 3.2] }}\n"),
+        "`lipschitz.gamma` = 3 is violated",
+    );
+}
+
+#[test]
+fn design_reports_the_structure_and_a_forced_design_b_is_refused_naming_the_condition() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = examples().join("vtol.toml");
+    let out = dir.path().join("vtol.toml");
+    let doc = json(&synth(&[
+        "design",
+        "--system",
+        system.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(doc["observer"], "partitioned");
+    assert_eq!(doc["dead_reckoned"], serde_json::json!(["theta"]));
+    // The sampled-data loop needed Γ scaled down here (3 halvings of SPEC's γ₀ = 2000).
+    assert_eq!(doc["gamma0_halvings"], 3);
+    assert_eq!(doc["gamma0"], 250.0);
+    let sampled = doc["sampled"].as_array().unwrap();
+    assert_eq!(sampled.len(), 6, "three laws at h and 2h");
+    assert!(
+        sampled
+            .iter()
+            .all(|l| l["decay_rate"].as_f64().unwrap() <= -0.5 && l["neutral"] == 1)
+    );
+    let analyze = json(&synth(&[
+        "analyze",
+        "--system",
+        system.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(analyze["observer"], "partitioned");
+    assert!(
+        analyze["partition"]
+            .as_str()
+            .unwrap()
+            .contains("d(theta)/dt = q"),
+        "{analyze}"
+    );
+    // Design B forced where the faulty sensor's state carries the nonlinearity (ω̇_l has
+    // −3.33 sin θ_l): refused with the condition, nothing written; the default is design A.
+    let text = std::fs::read_to_string(examples().join("flexible_joint.toml"))
+        .unwrap()
+        .replace(
+            r#"clean = { names = ["omega_m", "theta_l"], C = [[0, 1, 0, 0], [0, 0, 1, 0]] }"#,
+            r#"clean = { names = ["theta_m", "omega_m", "theta_l"], C = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }"#,
+        )
+        .replace(
+            r#"faulty = { names = ["theta_m"], C = [[1, 0, 0, 0]] }"#,
+            r#"faulty = { names = ["omega_l"], C = [[0, 0, 0, 1]] }"#,
+        );
+    let path = dir.path().join("rate_faulty.toml");
+    std::fs::write(&path, text).unwrap();
+    let gains = dir.path().join("g.toml");
+    let forced = synth(&[
+        "design",
+        "--system",
+        path.to_str().unwrap(),
+        "--observer",
+        "partitioned",
+        "--out",
+        gains.to_str().unwrap(),
+    ]);
+    assert_eq!(forced.status.code(), Some(1));
+    assert!(
+        stderr(&forced)
+            .contains("design B's structure does not apply: f has a non-zero row for omega_l"),
+        "{}",
+        stderr(&forced)
+    );
+    assert!(!gains.exists(), "nothing written on failure");
+    let auto = json(&synth(&[
+        "analyze",
+        "--system",
+        path.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(auto["observer"], "augmented");
+    assert!(
+        auto["partition_refusal"]
+            .as_str()
+            .unwrap()
+            .starts_with("f has a non-zero row for omega_l")
+    );
+    // --observer only with --system.
+    let usage = synth(&["design", "--observer", "augmented"]);
+    assert_eq!(usage.status.code(), Some(2));
+}
+
+#[test]
+fn verify_refuses_a_gains_file_whose_sampled_loop_does_not_hold() {
+    let dir = tempfile::tempdir().unwrap();
+    let system = examples().join("vtol.toml");
+    let out = dir.path().join("vtol.toml");
+    assert!(
+        synth(&[
+            "design",
+            "--system",
+            system.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    // Γ back at SPEC's γ₀ = 2000 (×8), the file consistent otherwise: the certificate's LMIs
+    // still hold (Γ is not in them), the sampled-data loop does not.
+    let mut g = lipsys::gains::SystemGains::from_file(&out).unwrap();
+    for v in &mut g.observer.gamma {
+        *v *= 8.0;
+    }
+    g.observer.gamma0 = 2000.0;
+    g.sampled.gamma0_halvings = 0;
+    g.write_atomic(&out).unwrap();
+    let v = synth(&[
+        "verify",
+        "--system",
+        system.to_str().unwrap(),
+        "--gains",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v.status.code(), Some(1));
+    let doc: Value = serde_json::from_slice(&v.stdout).unwrap();
+    let failed: Vec<&str> = doc["failed"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    assert!(
+        failed
+            .iter()
+            .any(|f| f.starts_with("sampled-data loop (proposed, h = 0.001 s)")),
+        "{failed:?}"
+    );
+    assert!(
+        failed.iter().all(|f| f.starts_with("sampled-data loop")),
+        "only the sampled loop fails: {failed:?}"
+    );
+}

@@ -73,7 +73,8 @@ pub fn windows_path(path: &Path) -> String {
     format!("Z:{}", absolute.display()).replace('/', "\\")
 }
 
-struct Wine {
+/// A Wine server of our own and its prefix (also used by `cargo xtask dist`).
+pub struct Wine {
     prefix: PathBuf,
     server: OwnedProcess,
 }
@@ -100,7 +101,7 @@ impl Drop for Wine {
 
 impl Wine {
     /// A Wine server of our own for `prefix`, in the foreground, so its pid is ours.
-    fn start(prefix: &Path) -> Result<Wine> {
+    pub fn start(prefix: &Path) -> Result<Wine> {
         owned::become_subreaper()?;
         std::fs::create_dir_all(prefix)?;
         let mut server = OwnedProcess::spawn(
@@ -133,7 +134,7 @@ impl Wine {
     }
 
     /// `wine64 program args…`, checked.
-    fn run(&self, program: &Path, args: &[String], extra_env: &[(&str, String)]) -> Result<()> {
+    pub fn run(&self, program: &Path, args: &[String], extra_env: &[(&str, String)]) -> Result<()> {
         let mut command = Command::new(WINE);
         self.env(&mut command)
             .arg(program)
@@ -142,18 +143,33 @@ impl Wine {
         for (k, v) in extra_env {
             command.env(k, v);
         }
-        let out = command
-            .output()
+        // The output goes to files, not pipes: the first program in a fresh prefix starts Wine's
+        // services (services.exe, winedevice.exe, …), which inherit its stdout and stderr and
+        // outlive it, so reading pipes to their end (`output()`) waited for ever — the dist
+        // stage's Windows check hung so until CI's time limit (measured: the program had ended,
+        // services.exe held the pipes). A file has no end to wait for; the wait is for the
+        // program alone.
+        let captured = tempfile::tempdir_in(&self.prefix)?;
+        let (stdout, stderr) = (
+            captured.path().join("stdout"),
+            captured.path().join("stderr"),
+        );
+        let status = command
+            .stdout(std::fs::File::create(&stdout)?)
+            .stderr(std::fs::File::create(&stderr)?)
+            .status()
             .with_context(|| format!("cannot run {WINE}"))?;
         interrupt::check()?;
-        if !out.status.success() {
+        if !status.success() {
+            let read = |p: &Path| {
+                String::from_utf8_lossy(&std::fs::read(p).unwrap_or_default()).into_owned()
+            };
             bail!(
-                "{} {} failed under Wine ({}):\n{}{}",
+                "{} {} failed under Wine ({status}):\n{}{}",
                 program.display(),
                 args.join(" "),
-                out.status,
-                String::from_utf8_lossy(&out.stdout),
-                String::from_utf8_lossy(&out.stderr)
+                read(&stdout),
+                read(&stderr)
             );
         }
         Ok(())
@@ -193,10 +209,11 @@ pub fn run(root: &Path) -> Result<()> {
     let started = Instant::now();
     interrupt::install()?;
     setup::ensure_debian_packages(cross::WINE_PACKAGES)?;
-    // The FMUs of every default platform (linux64 and win64 here) and the Linux runner.
-    let (fmus, linux_octoftc) = paper::build(root)?;
+    // The FMUs with their win64 binaries (and `octoftc.exe`, built with them) and the Linux
+    // runner; then the reliability campaign for Windows.
+    let (fmus, linux_octoftc) = paper::build(root, &[WIN64])?;
     interrupt::check()?;
-    cross::build(root, &WIN64, &["octoftc", "reliability"])?;
+    cross::build(root, &WIN64, &["reliability"])?;
     interrupt::check()?;
     let windows_bin = cross::artefact_dir(root, &WIN64)?;
     let octoftc_exe = windows_bin.join(WIN64.executable_file("octoftc"));
