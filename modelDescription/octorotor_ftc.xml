@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="OctorotorFtc" guid="{44a7f26f-d670-225f-f34b-e610784733b1}" description="Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation observer, linear feedback, fault compensation, adaptive integral sliding mode and control allocation; also FTC-I, FTC-II and a nominal controller" author="octoftc" version="0.1.0" generationTool="octoftc fmi-core 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="OctorotorFtc" guid="{d5c56501-2977-c78f-67da-4198c665b379}" description="Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation observer, linear feedback, fault compensation, adaptive integral sliding mode and control allocation; also FTC-I, FTC-II and a nominal controller" author="octoftc" version="0.1.0" generationTool="octoftc fmi-core 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="octorotor_ftc" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -317,102 +317,126 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 66 -->
+    <ScalarVariable name="envelope_angle_max" valueReference="2500" description="Largest |φ| and |θ| of the gains file&apos;s Lipschitz envelope" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="envelope_rate_max" valueReference="2501" description="Largest |p|, |q|, |r| of the gains file&apos;s Lipschitz envelope" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="envelope_thrust_ratio_min" valueReference="2502" description="Smallest τz / (m g) of the gains file&apos;s Lipschitz envelope" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="envelope_thrust_ratio_max" valueReference="2503" description="Largest τz / (m g) of the gains file&apos;s Lipschitz envelope" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="envelope_safety_factor" valueReference="2504" description="Factor the gains file applied to the sampled Jacobian bound" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="gains_source" valueReference="2600" description="Where the gains in use came from: gains_file, resources (the FMU&apos;s resources/gains.toml) or compiled (the same file compiled into the binary, used when the resources cannot be read)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <String/>
+    </ScalarVariable>
+    <!-- index 72 -->
     <ScalarVariable name="m" valueReference="3000" description="Mass, as the plant&apos;s (must be &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="1.64"/>
     </ScalarVariable>
-    <!-- index 67 -->
+    <!-- index 73 -->
     <ScalarVariable name="g" valueReference="3100" description="Gravitational acceleration, as the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0" start="9.81"/>
     </ScalarVariable>
-    <!-- index 68 -->
+    <!-- index 74 -->
     <ScalarVariable name="Ixx" valueReference="3200" description="Roll moment of inertia, as the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" nominal="0.044" start="0.044"/>
     </ScalarVariable>
-    <!-- index 69 -->
+    <!-- index 75 -->
     <ScalarVariable name="Iyy" valueReference="3300" description="Pitch moment of inertia, as the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" nominal="0.044" start="0.044"/>
     </ScalarVariable>
-    <!-- index 70 -->
+    <!-- index 76 -->
     <ScalarVariable name="Izz" valueReference="3400" description="Yaw moment of inertia, as the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" nominal="0.088" start="0.088"/>
     </ScalarVariable>
-    <!-- index 71 -->
+    <!-- index 77 -->
     <ScalarVariable name="Jr" valueReference="3500" description="Rotor moment of inertia (the gyroscopic term M_p ζ), as the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="0" nominal="0.00009" start="0.00009"/>
     </ScalarVariable>
-    <!-- index 72 -->
+    <!-- index 78 -->
     <ScalarVariable name="b" valueReference="3600" description="Thrust coefficient, as the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s2" min="0" nominal="0.00001" start="0.00001"/>
     </ScalarVariable>
-    <!-- index 73 -->
+    <!-- index 79 -->
     <ScalarVariable name="d" valueReference="3700" description="Drag coefficient, as the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s2" min="0" nominal="3e-7" start="3e-7"/>
     </ScalarVariable>
-    <!-- index 74 -->
+    <!-- index 80 -->
     <ScalarVariable name="l" valueReference="3800" description="Arm length, as the plant&apos;s" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.4"/>
     </ScalarVariable>
-    <!-- index 75 -->
+    <!-- index 81 -->
     <ScalarVariable name="Omega_max" valueReference="3900" description="Largest rotor speed: the allocation clamps to [0, Omega_max]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0" nominal="800" start="800"/>
     </ScalarVariable>
-    <!-- index 76 -->
+    <!-- index 82 -->
     <ScalarVariable name="geometry" valueReference="4100" description="Rotor map of the allocation: 0 = B_Ω as printed in (49), 1 = the true 45° star, 2 = coaxial X8" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
-    <!-- index 77 -->
+    <!-- index 83 -->
     <ScalarVariable name="gamma_scale" valueReference="5000" description="Multiplies the gains file&apos;s Γ (1 = as designed; otherwise logged as uncertified)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1"/>
     </ScalarVariable>
-    <!-- index 78 -->
+    <!-- index 84 -->
     <ScalarVariable name="sigma_scale" valueReference="5100" description="Multiplies the gains file&apos;s Σ (1 = as designed; otherwise logged as uncertified)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1"/>
     </ScalarVariable>
-    <!-- index 79 -->
+    <!-- index 85 -->
     <ScalarVariable name="a_f" valueReference="5200" description="Pole a_f of the output filter A_f = a_f I4 (SPEC §4); the gains are certified only at the gains file&apos;s value" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="10"/>
     </ScalarVariable>
-    <!-- index 80 -->
+    <!-- index 86 -->
     <ScalarVariable name="eta_s" valueReference="5300" description="Reaching margin η_s of the sliding gain ρ (34)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.3"/>
     </ScalarVariable>
-    <!-- index 81 -->
+    <!-- index 87 -->
     <ScalarVariable name="rho_p" valueReference="5400" description="Boundary-layer width ρ_p of u_n = −ρ δ / (‖δ‖ + ρ_p), (43) (must be &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.05"/>
     </ScalarVariable>
-    <!-- index 82 -->
+    <!-- index 88 -->
     <ScalarVariable name="k_rho" valueReference="5500" description="Adaptation rate k_ρ of ρ̄ (34)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="0.5"/>
     </ScalarVariable>
-    <!-- index 83 -->
+    <!-- index 89 -->
     <ScalarVariable name="rho_bar_max" valueReference="5600" description="Cap on ρ̄ (D15)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="20"/>
     </ScalarVariable>
-    <!-- index 84 -->
+    <!-- index 90 -->
     <ScalarVariable name="kp" valueReference="5700" description="Outer-loop PID proportional gain on x and y (SPEC §6)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0" start="1.2"/>
     </ScalarVariable>
-    <!-- index 85 -->
+    <!-- index 91 -->
     <ScalarVariable name="kd" valueReference="5800" description="Outer-loop PID derivative gain on x and y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="1.8"/>
     </ScalarVariable>
-    <!-- index 86 -->
+    <!-- index 92 -->
     <ScalarVariable name="ki" valueReference="5900" description="Outer-loop PID integral gain on x and y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s3" min="0" start="0.15"/>
     </ScalarVariable>
-    <!-- index 87 -->
+    <!-- index 93 -->
     <ScalarVariable name="attitude_limit" valueReference="6000" description="Largest outer-loop attitude command |φ_r|, |θ_r| (must be &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="0" start="0.35"/>
     </ScalarVariable>
-    <!-- index 88 -->
+    <!-- index 94 -->
     <ScalarVariable name="uc_tau" valueReference="6100" description="Time constant of the first-order low-pass on u_c = −f̂_a; 0 = off (SPEC §4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
-    <!-- index 89 -->
+    <!-- index 95 -->
     <ScalarVariable name="filter_omega" valueReference="6200" description="Natural frequency of the second-order command filter on every reference (SPEC §6)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0" start="15"/>
     </ScalarVariable>
-    <!-- index 90 -->
+    <!-- index 96 -->
     <ScalarVariable name="filter_zeta" valueReference="6300" description="Damping ratio of the command filter (must be &gt; 0)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" start="1"/>
     </ScalarVariable>
@@ -464,14 +488,14 @@
       <Unknown index="60" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="18" dependencies="66 67 72"/>
-      <Unknown index="19" dependencies="66 67 72"/>
-      <Unknown index="20" dependencies="66 67 72"/>
-      <Unknown index="21" dependencies="66 67 72"/>
-      <Unknown index="22" dependencies="66 67 72"/>
-      <Unknown index="23" dependencies="66 67 72"/>
-      <Unknown index="24" dependencies="66 67 72"/>
-      <Unknown index="25" dependencies="66 67 72"/>
+      <Unknown index="18" dependencies="72 73 78"/>
+      <Unknown index="19" dependencies="72 73 78"/>
+      <Unknown index="20" dependencies="72 73 78"/>
+      <Unknown index="21" dependencies="72 73 78"/>
+      <Unknown index="22" dependencies="72 73 78"/>
+      <Unknown index="23" dependencies="72 73 78"/>
+      <Unknown index="24" dependencies="72 73 78"/>
+      <Unknown index="25" dependencies="72 73 78"/>
       <Unknown index="26" dependencies=""/>
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
@@ -507,6 +531,12 @@
       <Unknown index="58" dependencies=""/>
       <Unknown index="59" dependencies=""/>
       <Unknown index="60" dependencies=""/>
+      <Unknown index="66" dependencies="62"/>
+      <Unknown index="67" dependencies="62"/>
+      <Unknown index="68" dependencies="62"/>
+      <Unknown index="69" dependencies="62"/>
+      <Unknown index="70" dependencies="62"/>
+      <Unknown index="71" dependencies="62"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -198,6 +198,8 @@ pub trait Slave: Send {
     /// Enters and leaves initialization mode (FMI 3.0: with the experiment of
     /// [`setup`](Self::setup)).
     fn initialize(&mut self) -> Result<(), CallError>;
+    /// The String variable `name` (a parameter, or a calculated parameter the FMU computed).
+    fn get_string(&mut self, name: &str) -> Result<String, Error>;
     /// Reads `reader`'s blocks into `out` (of `reader.len()` values). No allocation.
     fn read(&mut self, reader: &Reader, out: &mut [f64]) -> Result<(), CallError>;
     /// Sets the inputs of `writer` from `source`. No allocation.

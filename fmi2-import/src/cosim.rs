@@ -140,6 +140,14 @@ impl Slave for Instance {
         Ok(())
     }
 
+    fn get_string(&mut self, name: &str) -> Result<String, Error> {
+        let vr = self.description().vr_string(name)?;
+        let mut value = [String::new()];
+        Instance::get_string(self, &[vr], &mut value)?;
+        let [value] = value;
+        Ok(value)
+    }
+
     fn initialize(&mut self) -> Result<(), CallError> {
         self.enter_initialization_mode()?;
         self.exit_initialization_mode()?;

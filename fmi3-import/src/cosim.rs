@@ -272,6 +272,16 @@ impl Slave for Instantiated {
         set_parameters(&mut self.instance, values)
     }
 
+    fn get_string(&mut self, name: &str) -> Result<String, Error> {
+        let vr = self
+            .instance
+            .fmu()
+            .description()
+            .vr_typed(name, VarType::String)?;
+        let values = self.instance.get_string(&[vr], 1)?;
+        Ok(values.into_iter().next().unwrap_or_default())
+    }
+
     fn initialize(&mut self) -> Result<(), CallError> {
         let (tolerance, start, stop) = self.experiment;
         self.instance

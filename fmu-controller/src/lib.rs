@@ -31,7 +31,9 @@ use std::path::PathBuf;
 use fmi_core::state::{Reader, Writer};
 use fmi_core::store::Store;
 use fmi_core::{CoSimModel, InstantiationInfo, Interface, Log, ModelError, StepOutcome};
-use fmu_interface::controller::{output, output_block};
+use fmu_interface::controller::{
+    ENVELOPE_FIELDS, GainsOrigin, envelope_field, output, output_block,
+};
 use ftc::gains::{Fallback, GainsSource};
 use ftc::{
     Controller, ControllerConfig, ControllerError, ControllerInputs, ControllerKind,
@@ -56,6 +58,8 @@ pub struct ControllerFmu {
     resource_dir: Option<PathBuf>,
     /// The controller, from `fmi2ExitInitializationMode` on.
     controller: Option<Controller>,
+    /// Where the controller's gains came from (`gains_source`), with the controller.
+    gains_origin: GainsOrigin,
 }
 
 /// Where the gains came from, as the log and the errors say it.
@@ -96,22 +100,8 @@ impl ControllerFmu {
     /// The gains: `gains_file`, else `resources/gains.toml`, else the compiled-in copy (the one
     /// rule, `ftc::gains::locate`), parsed once per process per text; the source, as messages
     /// name it.
-    fn load_gains(&self, log: &mut Log) -> Result<(Gains, String), ModelError> {
-        let given = match self.gains_file.as_str() {
-            "" => None,
-            text => Some(fmi_core::uri::path_or_file_uri(text).ok_or_else(|| {
-                ModelError::invalid(format!("gains_file = \"{text}\": not a local file: URI"))
-            })?),
-        };
-        let located = ftc::gains::locate(
-            given.as_deref(),
-            self.resource_dir.as_deref(),
-            parsed_gains::parse,
-        );
-        let (gains, source) = located.map_err(|failed| {
-            let (source, e) = *failed;
-            ModelError::invalid(format!("{}: {e}", Source(&source, &self.gains_file)))
-        })?;
+    fn load_gains(&self, log: &mut Log) -> Result<(Gains, GainsSource), ModelError> {
+        let (gains, source) = self.locate_gains()?;
         match &source {
             GainsSource::Compiled(Fallback::NoResources) => log.warning(format_args!(
                 "no file: fmuResourceLocation was given; using the gains compiled into the \
@@ -125,7 +115,36 @@ impl ControllerFmu {
             }
             _ => {}
         }
-        Ok((gains, Source(&source, &self.gains_file).to_string()))
+        Ok((gains, source))
+    }
+
+    /// The gains `gains_file` and the resources give as set now, and their source; no logging.
+    fn locate_gains(&self) -> Result<(Gains, GainsSource), ModelError> {
+        let given = match self.gains_file.as_str() {
+            "" => None,
+            text => Some(fmi_core::uri::path_or_file_uri(text).ok_or_else(|| {
+                ModelError::invalid(format!("gains_file = \"{text}\": not a local file: URI"))
+            })?),
+        };
+        let located = ftc::gains::locate(
+            given.as_deref(),
+            self.resource_dir.as_deref(),
+            parsed_gains::parse,
+        );
+        located.map_err(|failed| {
+            let (source, e) = *failed;
+            ModelError::invalid(format!("{}: {e}", Source(&source, &self.gains_file)))
+        })
+    }
+
+    /// Field `i` of the envelope of the gains in use (the controller's; before it is built, the
+    /// gains `gains_file` names as set so far).
+    fn envelope_field(&self, i: usize) -> Result<f64, ModelError> {
+        let envelope = match &self.controller {
+            Some(c) => c.config().gains.envelope,
+            None => self.locate_gains()?.0.envelope,
+        };
+        Ok(envelope_field(&envelope, i).expect("i indexes ENVELOPE_FIELDS"))
     }
 
     fn inputs(&self) -> ControllerInputs {
@@ -147,6 +166,7 @@ impl CoSimModel for ControllerFmu {
             gains_file: String::new(),
             resource_dir: info.resource_dir.clone(),
             controller: None,
+            gains_origin: GainsOrigin::Compiled,
         })
     }
 
@@ -162,6 +182,10 @@ impl CoSimModel for ControllerFmu {
         }
         if let Some(x) = self.store.real(vr) {
             return Ok(x);
+        }
+        let envelope_index = vr.wrapping_sub(vr::ENVELOPE) as usize;
+        if envelope_index < ENVELOPE_FIELDS.len() {
+            return self.envelope_field(envelope_index);
         }
         let value = match &self.controller {
             Some(_) => None,
@@ -243,6 +267,10 @@ impl CoSimModel for ControllerFmu {
     fn get_string(&self, vr: u32) -> Result<&str, ModelError> {
         match vr {
             vr::GAINS_FILE => Ok(&self.gains_file),
+            vr::GAINS_SOURCE => Ok(match &self.controller {
+                Some(_) => self.gains_origin.name(),
+                None => GainsOrigin::of(&self.locate_gains()?.1).name(),
+            }),
             _ => Err(ModelError::unknown_vr(vr)),
         }
     }
@@ -268,7 +296,8 @@ impl CoSimModel for ControllerFmu {
         tunables
             .validate()
             .map_err(|e| ModelError::invalid(e.to_string()))?;
-        let (gains, source) = self.load_gains(log)?;
+        let (gains, located) = self.load_gains(log)?;
+        let source = Source(&located, &self.gains_file).to_string();
         let controller = Controller::new(ControllerConfig {
             kind,
             params,
@@ -288,6 +317,7 @@ impl CoSimModel for ControllerFmu {
             kind.code()
         ));
         self.controller = Some(controller);
+        self.gains_origin = GainsOrigin::of(&located);
         Ok(())
     }
 
@@ -318,7 +348,7 @@ impl CoSimModel for ControllerFmu {
         self.store.save(&mut w);
         w.str(&self.gains_file);
         match &self.controller {
-            Some(c) => w.bool(true).bytes(&c.save()),
+            Some(c) => w.bool(true).bytes(&c.save()).str(self.gains_origin.name()),
             None => w.bool(false),
         };
     }
@@ -328,11 +358,15 @@ impl CoSimModel for ControllerFmu {
         let mut r = Reader::new(bytes);
         let store = self.store.restore(&mut r).map_err(bad)?;
         let gains_file = r.str().map_err(bad)?.to_string();
-        let controller = if r.bool().map_err(bad)? {
+        let (controller, gains_origin) = if r.bool().map_err(bad)? {
             let snapshot = r.bytes().map_err(bad)?;
-            Some(Controller::restore(snapshot).map_err(|e| bad(e.to_string()))?)
+            let controller = Controller::restore(snapshot).map_err(|e| bad(e.to_string()))?;
+            let origin = r.str().map_err(bad)?;
+            let origin = GainsOrigin::from_name(origin)
+                .ok_or_else(|| bad(format!("unknown gains source `{origin}`")))?;
+            (Some(controller), origin)
         } else {
-            None
+            (None, GainsOrigin::Compiled)
         };
         r.finish().map_err(bad)?;
         // The controller is built from the stored parameters: a re-signed buffer must not pair
@@ -343,6 +377,7 @@ impl CoSimModel for ControllerFmu {
                 gains_file: String::new(),
                 resource_dir: None,
                 controller: None,
+                gains_origin,
             };
             let config = c.config();
             if config.kind != stored.kind()?
@@ -359,6 +394,7 @@ impl CoSimModel for ControllerFmu {
         self.store = store;
         self.gains_file = gains_file;
         self.controller = controller;
+        self.gains_origin = gains_origin;
         Ok(())
     }
 }

@@ -302,6 +302,59 @@ fn a_gains_file_is_read_from_gains_file_or_the_resources_and_its_errors_name_it(
 }
 
 #[test]
+fn the_envelope_and_the_gains_source_are_asked_of_the_fmu_in_initialization_mode_and_after() {
+    use fmu_interface::controller::ENVELOPE_FIELDS;
+    let envelope = |fmu: &ControllerFmu| -> Vec<f64> {
+        (0..ENVELOPE_FIELDS.len())
+            .map(|i| fmu.get_real(vr::ENVELOPE + i as u32).unwrap())
+            .collect()
+    };
+    let bundled = Gains::bundled().envelope;
+    let bundled = [
+        bundled.angle_max,
+        bundled.rate_max,
+        bundled.thrust_ratio_min,
+        bundled.thrust_ratio_max,
+        bundled.safety_factor,
+    ];
+    // A gains file whose envelope is not the bundled one: what the FMU reports is the file's.
+    let dir = tempfile::tempdir().unwrap();
+    let mut gains = Gains::bundled();
+    gains.envelope.angle_max = 0.125;
+    gains.envelope.rate_max = 0.75;
+    let file = dir.path().join("narrow.toml");
+    std::fs::write(&file, gains.to_toml_string()).unwrap();
+    let mut fmu = fresh();
+    assert_eq!(fmu.get_string(vr::GAINS_SOURCE).unwrap(), "compiled");
+    assert_eq!(envelope(&fmu), bundled);
+    fmu.set_string(vr::GAINS_FILE, file.to_str().unwrap())
+        .unwrap();
+    fmu.set_boolean(vr::ALLOW_GAINS_MISMATCH, true).unwrap();
+    let narrow = [0.125, 0.75, bundled[2], bundled[3], bundled[4]];
+    assert_eq!(envelope(&fmu), narrow, "initialization mode");
+    assert_eq!(fmu.get_string(vr::GAINS_SOURCE).unwrap(), "gains_file");
+    fmu.exit_initialization(&mut Log::silent()).unwrap();
+    assert_eq!(envelope(&fmu), narrow, "after initialization");
+    assert_eq!(fmu.get_string(vr::GAINS_SOURCE).unwrap(), "gains_file");
+    // It survives a saved and restored state.
+    let mut saved = Vec::new();
+    fmu.save_state(&mut saved);
+    let mut other = fresh();
+    other.restore_state(&saved).unwrap();
+    assert_eq!(envelope(&other), narrow);
+    assert_eq!(other.get_string(vr::GAINS_SOURCE).unwrap(), "gains_file");
+    // The FMU's own resources/gains.toml.
+    let resources = dir.path().join("resources");
+    std::fs::create_dir(&resources).unwrap();
+    std::fs::copy(&file, resources.join(RESOURCE_GAINS)).unwrap();
+    let mut fmu = ControllerFmu::new(&info(Some(resources)), interface()).unwrap();
+    fmu.set_boolean(vr::ALLOW_GAINS_MISMATCH, true).unwrap();
+    fmu.exit_initialization(&mut Log::silent()).unwrap();
+    assert_eq!(envelope(&fmu), narrow);
+    assert_eq!(fmu.get_string(vr::GAINS_SOURCE).unwrap(), "resources");
+}
+
+#[test]
 fn a_restored_state_continues_bit_identically_in_a_new_instance() {
     let mut fmu = initialised(ControllerKind::Proposed);
     let mut plant = Plant::new(

@@ -10,6 +10,7 @@ use fmi_core::blocks::{block, concat, total_len, vr_range, with_units};
 use fmi_core::store::Store;
 use fmi_core::{ModelError, ModelInfo, Variable, indexed_names};
 use ftc::command_filter::CommandFilter;
+use ftc::gains::{Envelope, GainsSource};
 use ftc::inner::InnerState;
 use ftc::{ControllerKind, ControllerOutputs, Tunables};
 use nalgebra::{Vector2, Vector4};
@@ -52,6 +53,9 @@ pub mod vr {
     pub const ALLOW_GAINS_MISMATCH: u32 = 2200;
     pub const USE_BUILTIN_REFERENCE: u32 = 2300;
     pub const SMC_ENABLED: u32 = 2400;
+    /// The gains' envelope, [`super::ENVELOPE_FIELDS`] in order.
+    pub const ENVELOPE: u32 = 2500;
+    pub const GAINS_SOURCE: u32 = 2600;
     pub const M: u32 = 3000;
     pub const G: u32 = 3100;
     pub const IXX: u32 = 3200;
@@ -63,6 +67,10 @@ pub mod vr {
     pub const L: u32 = 3800;
     pub const OMEGA_MAX: u32 = 3900;
     pub const GEOMETRY: u32 = 4100;
+    const _: () = assert!(
+        crate::physical::vr(M, crate::physical::ROWS.len()) <= GAMMA_SCALE,
+        "the physical parameters have outgrown their room before the tunables (vr 5000)"
+    );
     pub const GAMMA_SCALE: u32 = 5000;
     pub const SIGMA_SCALE: u32 = 5100;
     pub const A_F: u32 = 5200;
@@ -241,6 +249,104 @@ const SWITCHES: [Variable; 5] = [
         .describe("Apply the sliding-mode term u_n of the proposed law (off: measure what it contributes)"),
 ];
 
+/// What a master needs to know of the gains the FMU runs with, asked of the FMU (not read from its
+/// resources): the Lipschitz envelope the metrics check a flight against (SPEC §5, §8) and where
+/// the gains came from. Known once the gains are read: in Initialization Mode from the
+/// `gains_file` set so far, fixed from fmi2ExitInitializationMode on.
+const GAINS_INFO: [Variable; ENVELOPE_FIELDS.len() + 1] = [
+    ENVELOPE_INFO
+        .named(ENVELOPE_FIELDS[0], vr::ENVELOPE)
+        .unit("rad")
+        .describe("Largest |φ| and |θ| of the gains file's Lipschitz envelope"),
+    ENVELOPE_INFO
+        .named(ENVELOPE_FIELDS[1], vr::ENVELOPE + 1)
+        .unit("rad/s")
+        .describe("Largest |p|, |q|, |r| of the gains file's Lipschitz envelope"),
+    ENVELOPE_INFO
+        .named(ENVELOPE_FIELDS[2], vr::ENVELOPE + 2)
+        .describe("Smallest τz / (m g) of the gains file's Lipschitz envelope"),
+    ENVELOPE_INFO
+        .named(ENVELOPE_FIELDS[3], vr::ENVELOPE + 3)
+        .describe("Largest τz / (m g) of the gains file's Lipschitz envelope"),
+    ENVELOPE_INFO
+        .named(ENVELOPE_FIELDS[4], vr::ENVELOPE + 4)
+        .describe("Factor the gains file applied to the sampled Jacobian bound"),
+    Variable::string("gains_source", vr::GAINS_SOURCE)
+        .calculated_parameter()
+        .initial_depends_on(&[vr::GAINS_FILE])
+        .describe("Where the gains in use came from: gains_file, resources (the FMU's resources/gains.toml) or compiled (the same file compiled into the binary, used when the resources cannot be read)"),
+];
+const ENVELOPE_INFO: Variable = Variable::real("", 0)
+    .calculated_parameter()
+    .initial_depends_on(&[vr::GAINS_FILE]);
+
+/// The FMU names of the envelope's fields, from `vr::ENVELOPE` on.
+pub const ENVELOPE_FIELDS: [&str; 5] = [
+    "envelope_angle_max",
+    "envelope_rate_max",
+    "envelope_thrust_ratio_min",
+    "envelope_thrust_ratio_max",
+    "envelope_safety_factor",
+];
+
+/// Field `i` of the envelope ([`ENVELOPE_FIELDS`] order).
+pub fn envelope_field(e: &Envelope, i: usize) -> Option<f64> {
+    Some(match i {
+        0 => e.angle_max,
+        1 => e.rate_max,
+        2 => e.thrust_ratio_min,
+        3 => e.thrust_ratio_max,
+        4 => e.safety_factor,
+        _ => return None,
+    })
+}
+
+/// The envelope from its fields in [`ENVELOPE_FIELDS`] order.
+pub fn envelope_from_fields(f: [f64; ENVELOPE_FIELDS.len()]) -> Envelope {
+    Envelope {
+        angle_max: f[0],
+        rate_max: f[1],
+        thrust_ratio_min: f[2],
+        thrust_ratio_max: f[3],
+        safety_factor: f[4],
+    }
+}
+
+/// The values of `gains_source`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GainsOrigin {
+    /// The file `gains_file` names.
+    GainsFile,
+    /// The FMU's `resources/gains.toml`.
+    Resources,
+    /// The gains compiled into the binary.
+    Compiled,
+}
+
+impl GainsOrigin {
+    pub const ALL: [GainsOrigin; 3] = [Self::GainsFile, Self::Resources, Self::Compiled];
+
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::GainsFile => "gains_file",
+            Self::Resources => "resources",
+            Self::Compiled => "compiled",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|o| o.name() == name)
+    }
+
+    pub fn of(source: &GainsSource) -> Self {
+        match source {
+            GainsSource::Given(_) => Self::GainsFile,
+            GainsSource::Resources(_) => Self::Resources,
+            GainsSource::Compiled(_) => Self::Compiled,
+        }
+    }
+}
+
 /// The plant parameters the controller needs (allocation, hover, the design model), under the
 /// plant FMU's names (the rows of `physical`). They must match the gains file's plant unless
 /// allow_gains_mismatch.
@@ -331,8 +437,22 @@ const TUNABLES: [Variable; 14] = [
 ];
 
 const BLOCKS: &[&[Variable]] = &[
-    &TIME, &Y, &REF, &OMEGA_CMD, &U, &FA_HAT, &FS_HAT, &X_HAT, &DELTA, &RHO_BAR, &ATT_CMD, &X_REF,
-    &SWITCHES, &PHYSICAL, &TUNABLES,
+    &TIME,
+    &Y,
+    &REF,
+    &OMEGA_CMD,
+    &U,
+    &FA_HAT,
+    &FS_HAT,
+    &X_HAT,
+    &DELTA,
+    &RHO_BAR,
+    &ATT_CMD,
+    &X_REF,
+    &SWITCHES,
+    &GAINS_INFO,
+    &PHYSICAL,
+    &TUNABLES,
 ];
 
 /// Number of variables.

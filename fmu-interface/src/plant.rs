@@ -51,7 +51,13 @@ pub mod vr {
     pub const OMEGA_MAX: u32 = 1900;
     pub const TAU_MOTOR: u32 = 2000;
     pub const GEOMETRY: u32 = 2100;
-    pub const X0: u32 = 2200;
+    /// Right after the physical parameters' block (2200 with its 12 rows), so that a new
+    /// physical parameter moves the initial state up instead of colliding with it.
+    pub const X0: u32 = crate::physical::vr(M, crate::physical::ROWS.len());
+    const _: () = assert!(
+        X0 + 100 <= LOE,
+        "the physical parameters and x0 have outgrown the room before the faults (vr 3000)"
+    );
     pub const LOE: u32 = 3000;
     pub const LOE_T0: u32 = 3100;
     pub const ROTOR_LOE: u32 = 3200;

@@ -14,7 +14,6 @@
 use num_traits::Float as _;
 
 use nalgebra::{SMatrix, SVector, Vector2, Vector4};
-#[cfg(feature = "std")]
 use octorotor::PlantParams;
 // Not `f64::clamp`, whose assertion links a panic path (octorotor::float).
 use octorotor::float::clamp;

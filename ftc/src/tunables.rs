@@ -163,14 +163,15 @@ impl Variant {
     }
 
     /// Every name [`Variant::from_name`] accepts, the study's first, for error messages.
+    #[cfg(feature = "std")]
     pub fn names() -> Vec<&'static str> {
         let (study, rest): (Vec<_>, Vec<_>) = Self::EVERY.into_iter().partition(|v| v.study);
         study.into_iter().chain(rest).map(|v| v.name).collect()
     }
 }
 
-impl std::fmt::Display for Variant {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for Variant {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str(self.name)
     }
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="OctorotorFtc" instantiationToken="{44a7f26f-d670-225f-f34b-e610784733b1}" description="Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation observer, linear feedback, fault compensation, adaptive integral sliding mode and control allocation; also FTC-I, FTC-II and a nominal controller" author="octoftc" version="0.1.0" generationTool="octoftc fmi-core 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="OctorotorFtc" instantiationToken="{d5c56501-2977-c78f-67da-4198c665b379}" description="Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation observer, linear feedback, fault compensation, adaptive integral sliding mode and control allocation; also FTC-I, FTC-II and a nominal controller" author="octoftc" version="0.1.0" generationTool="octoftc fmi-core 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="octorotor_ftc" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -95,6 +95,12 @@
     <Boolean name="allow_gains_mismatch" valueReference="2200" description="Accept a gains file made for other plant parameters (its plant hash differs); logged as uncertified" causality="parameter" variability="fixed" initial="exact" start="false"/>
     <Boolean name="use_builtin_reference" valueReference="2300" description="Track the SPEC §8 reference trajectory instead of the ref inputs, so the FMU runs with nothing connected to ref" causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Boolean name="smc_enabled" valueReference="2400" description="Apply the sliding-mode term u_n of the proposed law (off: measure what it contributes)" causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="envelope_angle_max" valueReference="2500" description="Largest |φ| and |θ| of the gains file&apos;s Lipschitz envelope" causality="calculatedParameter" variability="fixed" unit="rad" initial="calculated"/>
+    <Float64 name="envelope_rate_max" valueReference="2501" description="Largest |p|, |q|, |r| of the gains file&apos;s Lipschitz envelope" causality="calculatedParameter" variability="fixed" unit="rad/s" initial="calculated"/>
+    <Float64 name="envelope_thrust_ratio_min" valueReference="2502" description="Smallest τz / (m g) of the gains file&apos;s Lipschitz envelope" causality="calculatedParameter" variability="fixed" initial="calculated"/>
+    <Float64 name="envelope_thrust_ratio_max" valueReference="2503" description="Largest τz / (m g) of the gains file&apos;s Lipschitz envelope" causality="calculatedParameter" variability="fixed" initial="calculated"/>
+    <Float64 name="envelope_safety_factor" valueReference="2504" description="Factor the gains file applied to the sampled Jacobian bound" causality="calculatedParameter" variability="fixed" initial="calculated"/>
+    <String name="gains_source" valueReference="2600" description="Where the gains in use came from: gains_file, resources (the FMU&apos;s resources/gains.toml) or compiled (the same file compiled into the binary, used when the resources cannot be read)" causality="calculatedParameter" variability="fixed" initial="calculated"/>
     <Float64 name="m" valueReference="3000" description="Mass, as the plant&apos;s (must be &gt; 0)" causality="parameter" variability="fixed" unit="kg" min="0" initial="exact" start="1.64"/>
     <Float64 name="g" valueReference="3100" description="Gravitational acceleration, as the plant&apos;s" causality="parameter" variability="fixed" unit="m/s2" min="0" initial="exact" start="9.81"/>
     <Float64 name="Ixx" valueReference="3200" description="Roll moment of inertia, as the plant&apos;s" causality="parameter" variability="fixed" unit="kg.m2" min="0" nominal="0.044" initial="exact" start="0.044"/>
@@ -140,5 +146,11 @@
     <InitialUnknown valueReference="900" dependencies=""/>
     <InitialUnknown valueReference="1000" dependencies=""/>
     <InitialUnknown valueReference="1100" dependencies=""/>
+    <InitialUnknown valueReference="2500" dependencies="2100"/>
+    <InitialUnknown valueReference="2501" dependencies="2100"/>
+    <InitialUnknown valueReference="2502" dependencies="2100"/>
+    <InitialUnknown valueReference="2503" dependencies="2100"/>
+    <InitialUnknown valueReference="2504" dependencies="2100"/>
+    <InitialUnknown valueReference="2600" dependencies="2100"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -5,12 +5,11 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use ftc::Gains;
 use ftc::gains::Envelope;
-use ftc::gains::GainsSource;
 use octorotor::PlantParams;
 use octorotor::authority::available_control_authority;
 use octorotor::geometry::PerRotor;
+use sim::fmu_names::{ENVELOPE_FIELDS, GainsOrigin, envelope_from_fields};
 use sim::metrics::Accumulator;
 use sim::{Metrics, Sample, Termination, Trace};
 
@@ -26,37 +25,50 @@ pub struct GainsInfo {
 }
 
 impl GainsInfo {
-    /// The gains the controller FMU runs with, by the FMU's own rule (`ftc::gains::locate`):
-    /// `--gains F` if given (the run passes it as `gains_file`), else the controller FMU's
-    /// bundled `resources/gains.toml`, else the gains compiled into `ftc` (what the FMU itself
-    /// falls back to) — read through `ftc`'s parser, from the resources directory the importer
-    /// gives the FMU.
+    /// The gains the controller FMU runs with, asked of the FMU: an instance is given the run's
+    /// `gains_file` (`--gains F`, if any) and initialised, and reports the envelope and where
+    /// its gains came from (`gains_file`, its `resources/gains.toml`, or the copy compiled into
+    /// it) as calculated parameters. The probe accepts gains made for another airframe
+    /// (`allow_gains_mismatch`): it asks for the envelope only, and the run itself checks the
+    /// match with the run's parameters.
     pub fn resolve(fmus: &ClosedLoopFmus, gains_file: Option<&PathBuf>) -> Result<Self> {
         let controller = fmus.controller();
-        let located = ftc::gains::locate(
-            gains_file.map(PathBuf::as_path),
-            Some(controller.resource_dir()),
-            Gains::from_toml_str,
-        );
-        let (gains, source) = located.map_err(|failed| {
-            let (source, e) = *failed;
-            let path = match source {
-                GainsSource::Given(p) | GainsSource::Resources(p) => p,
-                GainsSource::Compiled(_) => PathBuf::from(ftc::gains::DEFAULT_GAINS_PATH),
-            };
-            anyhow::Error::new(e).context(format!("reading the gains file `{}`", path.display()))
+        let mut probe = crate::fmus::instantiate(&**controller, "gains")?;
+        probe.setup(None, 0.0, None)?;
+        let mut parameters = vec![("allow_gains_mismatch".to_string(), Value::Boolean(true))];
+        if let Some(path) = gains_file {
+            parameters.push((
+                "gains_file".to_string(),
+                Value::String(path.display().to_string()),
+            ));
+        }
+        probe.set_parameters(&parameters)?;
+        probe.initialize().with_context(|| match gains_file {
+            Some(path) => format!("reading the gains file `{}`", path.display()),
+            None => format!(
+                "reading the gains of the controller FMU `{}`",
+                controller.path().display()
+            ),
         })?;
-        let source = match source {
-            GainsSource::Given(path) => path.display().to_string(),
-            GainsSource::Resources(_) => format!(
+        let fields: Vec<(&str, usize)> = ENVELOPE_FIELDS.iter().map(|name| (*name, 1)).collect();
+        let mut envelope = [0.0; ENVELOPE_FIELDS.len()];
+        probe.read(&controller.reader(&fields)?, &mut envelope)?;
+        let origin = probe.get_string("gains_source")?;
+        let source = match (GainsOrigin::from_name(&origin), gains_file) {
+            (Some(GainsOrigin::GainsFile), Some(path)) => path.display().to_string(),
+            (Some(GainsOrigin::Resources), _) => format!(
                 "{}: resources/{}",
                 controller.path().display(),
                 ftc::gains::RESOURCE_NAME
             ),
-            GainsSource::Compiled(_) => "bundled (ftc/gains/default.toml)".into(),
+            (Some(GainsOrigin::Compiled), _) => "bundled (ftc/gains/default.toml)".into(),
+            _ => anyhow::bail!(
+                "the controller FMU `{}` reports gains_source = \"{origin}\" (expected gains_file, resources or compiled)",
+                controller.path().display()
+            ),
         };
         Ok(GainsInfo {
-            envelope: gains.envelope,
+            envelope: envelope_from_fields(envelope),
             source,
         })
     }

@@ -11,7 +11,7 @@ use octorotor::dynamics::State;
 use octorotor::{PlantOutputs, PlantParams};
 
 pub use fmu_interface::controller::{
-    output_values as controller_output_values,
+    ENVELOPE_FIELDS, GainsOrigin, envelope_from_fields, output_values as controller_output_values,
     outputs_from_values as controller_outputs_from_values,
     physical_parameters as controller_physical_parameters,
 };
