@@ -8,6 +8,7 @@
 //! values into its own configuration types where it needs them (at initialization), and
 //! computes its outputs itself. Strings are not stored here (they own heap memory).
 
+use crate::model::ModelError;
 use crate::state::{Reader, Writer};
 use crate::table::{self, Causality, Start, VarType, Variable};
 
@@ -106,6 +107,37 @@ impl<const N: usize> Store<N> {
         self.slot(vr, VarType::Boolean)
             .map(|i| self.booleans[i] = x)
             .is_some()
+    }
+
+    /// [`Store::set_real`] as a model's `set_real`: an unknown reference is the model's error.
+    pub fn put_real(&mut self, vr: u32, x: f64) -> Result<(), ModelError> {
+        self.set_real(vr, x)
+            .then_some(())
+            .ok_or_else(|| ModelError::unknown_vr(vr))
+    }
+
+    /// [`Store::integer`] as a model's `get_integer`.
+    pub fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
+        self.integer(vr).ok_or_else(|| ModelError::unknown_vr(vr))
+    }
+
+    /// [`Store::set_integer`] as a model's `set_integer`.
+    pub fn put_integer(&mut self, vr: u32, x: i32) -> Result<(), ModelError> {
+        self.set_integer(vr, x)
+            .then_some(())
+            .ok_or_else(|| ModelError::unknown_vr(vr))
+    }
+
+    /// [`Store::boolean`] as a model's `get_boolean`.
+    pub fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
+        self.boolean(vr).ok_or_else(|| ModelError::unknown_vr(vr))
+    }
+
+    /// [`Store::set_boolean`] as a model's `set_boolean`.
+    pub fn put_boolean(&mut self, vr: u32, x: bool) -> Result<(), ModelError> {
+        self.set_boolean(vr, x)
+            .then_some(())
+            .ok_or_else(|| ModelError::unknown_vr(vr))
     }
 
     /// The K stored Reals with value references `first_vr, first_vr + 1, …` (a vector

@@ -152,6 +152,70 @@ pub fn load(binary: &Path) -> Result<Library, Error> {
     }
 }
 
+/// An `.fmu` unpacked, its description parsed and its binary loaded: what both importers'
+/// `Fmu::open` start from. Field order is drop order: the library before the directory.
+pub struct Opened<D> {
+    /// The loaded binary.
+    pub library: Library,
+    /// The parsed `modelDescription.xml`.
+    pub description: D,
+    /// The loaded `binaries/<platform>/<model_identifier>.<suffix>`.
+    pub binary: PathBuf,
+    /// The unpacked `resources/` (it may not exist).
+    pub resources: PathBuf,
+    /// The unpacked archive, removed on drop.
+    pub dir: TempDir,
+}
+
+/// Unpacks `fmu` for `platform`, parses its `modelDescription.xml` with `parse`, and loads the
+/// binary of the model identifier `identifier` gives: each failure names the file, the entry or
+/// what the archive has instead ([`Error::MissingBinary`] lists the platforms present).
+pub fn open<D>(
+    fmu: &Path,
+    platform: &str,
+    parse: impl FnOnce(&str) -> Result<D, crate::DescriptionError>,
+    identifier: impl FnOnce(&D) -> &str,
+) -> Result<Opened<D>, Error> {
+    let dir = unpack(fmu, platform)?;
+    let description = crate::xml::read_description(
+        &dir.path().join(MODEL_DESCRIPTION),
+        format_args!("{}/{MODEL_DESCRIPTION}", fmu.display()),
+        parse,
+    )?;
+    let id = identifier(&description);
+    let entry = binary_entry(platform, id);
+    let binary = dir.path().join(&entry);
+    if !binary.is_file() {
+        return Err(Error::MissingBinary {
+            fmu: fmu.to_owned(),
+            entry,
+            model_identifier: id.to_owned(),
+            present: platforms_in(dir.path()),
+        });
+    }
+    let library = load(&binary)?;
+    Ok(Opened {
+        library,
+        description,
+        binary,
+        resources: dir.path().join("resources"),
+        dir,
+    })
+}
+
+/// # Safety
+/// `p` is NULL or a NUL-terminated string that stays valid during the call.
+pub unsafe fn c_text(p: *const std::ffi::c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        // SAFETY: forwarded to the caller.
+        unsafe { std::ffi::CStr::from_ptr(p) }
+            .to_string_lossy()
+            .into_owned()
+    }
+}
+
 /// The shared-library suffix of this platform.
 pub const LIBRARY_SUFFIX: &str = if cfg!(target_os = "windows") {
     "dll"

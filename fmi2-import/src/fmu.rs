@@ -1,6 +1,6 @@
 //! A loaded FMU: unpacked directory, parsed description, loaded binary, resolved functions.
 
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use libloading::Library;
 use tempfile::TempDir;
 
-use fmi_import::archive::{self, MODEL_DESCRIPTION};
+use fmi_import::archive::{self, c_text};
 use fmi_import::{Error, Expected};
 
 use crate::description::{ModelDescription, ValueReference};
@@ -52,31 +52,16 @@ impl Fmu {
     /// [`Error::IncompatibleBinary`].
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu, Error> {
         let path = path.as_ref();
-        let dir = archive::unpack(path, crate::PLATFORM)?;
-
-        let md_path = dir.path().join(MODEL_DESCRIPTION);
-        let text = std::fs::read_to_string(&md_path).map_err(|source| Error::Io {
-            path: md_path.clone(),
-            source,
+        let archive::Opened {
+            library,
+            description,
+            binary,
+            resources,
+            dir,
+        } = archive::open(path, crate::PLATFORM, ModelDescription::parse, |d| {
+            &d.co_simulation.model_identifier
         })?;
-        let description = ModelDescription::parse(&text).map_err(|source| Error::Description {
-            file: format!("{}/{MODEL_DESCRIPTION}", path.display()),
-            source: Box::new(source),
-        })?;
-
         let cs = &description.co_simulation;
-        let entry = crate::binary_entry(&cs.model_identifier);
-        let binary = dir.path().join(&entry);
-        if !binary.is_file() {
-            return Err(Error::MissingBinary {
-                fmu: path.to_owned(),
-                entry,
-                model_identifier: cs.model_identifier.clone(),
-                present: archive::platforms_in(dir.path()),
-            });
-        }
-
-        let library = archive::load(&binary)?;
         // SAFETY: the binary is an FMI 2.0 FMU by its modelDescription.xml; the table is
         // stored next to the library and dropped before it (field order of `Shared`).
         let api = unsafe { crate::ffi::resolve(&library, &binary, cs)? };
@@ -84,7 +69,6 @@ impl Fmu {
 
         let no_nul = |what, s: &str| CString::new(s).map_err(|_| Error::NulInString { what });
         let guid = no_nul("the guid", &description.guid)?;
-        let resources = dir.path().join("resources");
         let resource_uri = no_nul("the resource directory", &archive::file_uri(&resources))?;
 
         Ok(Fmu {
@@ -188,17 +172,6 @@ impl std::fmt::Debug for Fmu {
             .field("model_name", &self.shared.description.model_name)
             .field("binary", &self.shared.binary)
             .finish_non_exhaustive()
-    }
-}
-
-/// # Safety
-/// `p` is NULL or a NUL-terminated string.
-unsafe fn c_text(p: *const std::ffi::c_char) -> String {
-    if p.is_null() {
-        String::new()
-    } else {
-        // SAFETY: forwarded to the caller.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
     }
 }
 

@@ -103,11 +103,6 @@ pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "x86_6
     "unsupported-platform"
 };
 
-/// `binaries/<PLATFORM>/<model_identifier>.<suffix>`, as an archive entry name.
-pub(crate) fn binary_entry(model_identifier: &str) -> String {
-    archive::binary_entry(PLATFORM, model_identifier)
-}
-
 #[cfg(test)]
 mod tests {
     fn send_sync<T: Send + Sync>() {}

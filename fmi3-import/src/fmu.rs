@@ -1,12 +1,12 @@
 //! A loaded FMI 3.0 FMU: unpacked directory, parsed description, loaded binary, function table.
 
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use fmi_import::Error;
-use fmi_import::archive::{self, MODEL_DESCRIPTION};
+use fmi_import::archive;
 use libloading::Library;
 use tempfile::TempDir;
 
@@ -65,26 +65,15 @@ impl Fmu {
     /// [`Error::MissingBinary`], [`Error::MissingSymbol`], [`Error::IncompatibleBinary`].
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu, Error> {
         let path = path.as_ref();
-        let dir = archive::unpack(path, PLATFORM)?;
-        let md_path = dir.path().join(MODEL_DESCRIPTION);
-        let description = fmi_import::xml::read_description(
-            &md_path,
-            format_args!("{}/{MODEL_DESCRIPTION}", path.display()),
-            ModelDescription::parse,
-        )?;
-
-        let id = &description.co_simulation.model_identifier;
-        let entry = binary_entry(id);
-        let binary = dir.path().join(&entry);
-        if !binary.is_file() {
-            return Err(Error::MissingBinary {
-                fmu: path.to_owned(),
-                entry,
-                model_identifier: id.clone(),
-                present: archive::platforms_in(dir.path()),
-            });
-        }
-        let library = archive::load(&binary)?;
+        let archive::Opened {
+            library,
+            description,
+            binary,
+            resources,
+            dir,
+        } = archive::open(path, PLATFORM, ModelDescription::parse, |d| {
+            &d.co_simulation.model_identifier
+        })?;
         // SAFETY: an FMI 3.0 binary by its modelDescription.xml; the table is dropped before
         // the library (field order of `Shared`).
         let functions =
@@ -108,7 +97,6 @@ impl Fmu {
         let no_nul = |what, s: &str| CString::new(s).map_err(|_| Error::NulInString { what });
         let token = no_nul("the instantiation token", &description.instantiation_token)?;
         // FMI 3.0 passes a native path with a trailing separator (not a URI as FMI 2.0 did).
-        let resources = dir.path().join("resources");
         let mut native = resources.display().to_string();
         native.push(std::path::MAIN_SEPARATOR);
         let resource_path = no_nul("the resource directory", &native)?;
@@ -195,13 +183,4 @@ impl std::fmt::Debug for Fmu {
     }
 }
 
-/// # Safety
-/// `p` is NULL or a NUL-terminated string.
-pub(crate) unsafe fn c_text(p: *const std::ffi::c_char) -> String {
-    if p.is_null() {
-        String::new()
-    } else {
-        // SAFETY: forwarded to the caller.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
+pub(crate) use fmi_import::archive::c_text;

@@ -225,11 +225,7 @@ impl CoSimModel for ControllerFmu {
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
-        if self.store.set_real(vr, value) {
-            Ok(())
-        } else {
-            Err(ModelError::unknown_vr(vr))
-        }
+        self.store.put_real(vr, value)
     }
 
     fn set_real_run(&mut self, first_vr: u32, values: &[f64]) -> Result<bool, ModelError> {
@@ -237,31 +233,19 @@ impl CoSimModel for ControllerFmu {
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        self.store
-            .integer(vr)
-            .ok_or_else(|| ModelError::unknown_vr(vr))
+        self.store.get_integer(vr)
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelError> {
-        if self.store.set_integer(vr, value) {
-            Ok(())
-        } else {
-            Err(ModelError::unknown_vr(vr))
-        }
+        self.store.put_integer(vr, value)
     }
 
     fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        self.store
-            .boolean(vr)
-            .ok_or_else(|| ModelError::unknown_vr(vr))
+        self.store.get_boolean(vr)
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), ModelError> {
-        if self.store.set_boolean(vr, value) {
-            Ok(())
-        } else {
-            Err(ModelError::unknown_vr(vr))
-        }
+        self.store.put_boolean(vr, value)
     }
 
     fn get_string(&self, vr: u32) -> Result<&str, ModelError> {

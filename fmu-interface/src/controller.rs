@@ -11,17 +11,14 @@ use fmi_core::store::Store;
 use fmi_core::{ModelError, ModelInfo, Variable, indexed_names};
 use ftc::command_filter::CommandFilter;
 use ftc::gains::{Envelope, GainsSource};
-use ftc::inner::InnerState;
 use ftc::{ControllerKind, ControllerOutputs, Tunables};
-use nalgebra::{Vector2, Vector4};
 use octorotor::PlantParams;
-use octorotor::geometry::PerRotor;
 
 use crate::labels::{
     INNER_UNITS, INPUT_UNITS, STATE_UNITS, labels, per_axis4, per_channel, per_inner_state,
     per_state,
 };
-use crate::{Block, LengthError, ParameterValue, block_len, physical};
+use crate::{Block, LengthError, ParameterValue, outputs, physical};
 
 /// The model information of both standards' modelDescription.xml.
 pub const INFO: ModelInfo = ModelInfo::new("octorotor_ftc", "OctorotorFtc")
@@ -484,56 +481,23 @@ pub const OUTPUTS: [Block; ControllerOutputs::PARTS] = [
 /// the FMU's fast path of whole-vector reads.
 #[inline]
 pub fn output_block(o: &ControllerOutputs, group: u32) -> Option<&[f64]> {
-    // The groups are 300, 400, …, 1100: the part is the group's index from the first.
-    let part = group.checked_sub(vr::OMEGA_CMD)? / 100;
-    if !group.is_multiple_of(100) {
-        return None;
-    }
-    o.part(part as usize)
+    outputs::block(o, vr::OMEGA_CMD, group)
 }
 
 /// The output with value reference `vr`, if it is one.
 #[inline]
 pub fn output(o: &ControllerOutputs, vr: u32) -> Option<f64> {
-    output_block(o, vr - vr % 100)?
-        .get((vr % 100) as usize)
-        .copied()
+    outputs::value(o, vr::OMEGA_CMD, vr)
 }
 
-/// The controller's outputs in [`OUTPUTS`] order.
+/// The outputs in [`OUTPUTS`] order.
 pub fn output_values(o: &ControllerOutputs, out: &mut Vec<f64>) {
-    for part in o.parts() {
-        out.extend_from_slice(part);
-    }
+    outputs::values(o, out)
 }
 
 /// The inverse of [`output_values`].
 pub fn outputs_from_values(v: &[f64]) -> Result<ControllerOutputs, LengthError> {
-    let expected = block_len(&OUTPUTS);
-    if v.len() != expected {
-        return Err(LengthError {
-            what: "controller outputs",
-            expected,
-            got: v.len(),
-        });
-    }
-    let mut o = ControllerOutputs {
-        omega_cmd: PerRotor::zeros(),
-        u: Vector4::zeros(),
-        fa_hat: Vector4::zeros(),
-        fs_hat: Vector4::zeros(),
-        x_hat: InnerState::zeros(),
-        delta: Vector4::zeros(),
-        rho_bar: 0.0,
-        att_cmd: Vector2::zeros(),
-        x_ref: InnerState::zeros(),
-    };
-    let mut at = 0;
-    for part in o.parts_mut() {
-        part.copy_from_slice(&v[at..at + part.len()]);
-        at += part.len();
-    }
-    Ok(o)
+    outputs::from_values(v, &OUTPUTS, "controller outputs")
 }
 
 // ---- parameters --------------------------------------------------------------------------------

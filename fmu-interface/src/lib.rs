@@ -17,6 +17,7 @@
 //! It knows the octorotor and its controllers, and of FMI only the variable table: no C ABI.
 
 mod labels;
+mod outputs;
 mod physical;
 
 pub mod controller;

@@ -10,14 +10,12 @@ use fmi_core::blocks::{block, concat, total_len, with_units};
 use fmi_core::store::Store;
 use fmi_core::{ModelError, ModelInfo, Variable, indexed_names};
 use octorotor::dynamics::State;
-use octorotor::faults::Channels;
-use octorotor::geometry::PerRotor;
 use octorotor::{FaultConfig, PlantOutputs, PlantParams};
 
 use crate::labels::{
     DRIFT_UNITS, INPUT_UNITS, STATE_UNITS, labels, per_axis, per_channel, per_rotor, per_state,
 };
-use crate::{Block, LengthError, ParameterRangeError, ParameterValue, block_len, physical};
+use crate::{Block, LengthError, ParameterRangeError, ParameterValue, outputs, physical};
 
 /// The model information of both standards' modelDescription.xml.
 pub const INFO: ModelInfo = ModelInfo::new("octorotor_plant", "OctorotorPlant")
@@ -364,53 +362,23 @@ pub const OUTPUTS: [Block; PlantOutputs::PARTS] = [
 /// the FMU's fast path of whole-vector reads.
 #[inline]
 pub fn output_block(o: &PlantOutputs, group: u32) -> Option<&[f64]> {
-    // The groups are 200, 300, …, 700: the part is the group's index from the first.
-    let part = group.checked_sub(vr::Y)? / 100;
-    if !group.is_multiple_of(100) {
-        return None;
-    }
-    o.part(part as usize)
+    outputs::block(o, vr::Y, group)
 }
 
 /// The output with value reference `vr`, if it is one.
 #[inline]
 pub fn output(o: &PlantOutputs, vr: u32) -> Option<f64> {
-    output_block(o, vr - vr % 100)?
-        .get((vr % 100) as usize)
-        .copied()
+    outputs::value(o, vr::Y, vr)
 }
 
-/// The plant's outputs in [`OUTPUTS`] order.
+/// The outputs in [`OUTPUTS`] order.
 pub fn output_values(o: &PlantOutputs, out: &mut Vec<f64>) {
-    for part in o.parts() {
-        out.extend_from_slice(part);
-    }
+    outputs::values(o, out)
 }
 
 /// The inverse of [`output_values`].
 pub fn outputs_from_values(v: &[f64]) -> Result<PlantOutputs, LengthError> {
-    let expected = block_len(&OUTPUTS);
-    if v.len() != expected {
-        return Err(LengthError {
-            what: "plant outputs",
-            expected,
-            got: v.len(),
-        });
-    }
-    let mut o = PlantOutputs {
-        y: Channels::zeros(),
-        x_true: State::zeros(),
-        fa_true: nalgebra::Vector4::zeros(),
-        fs_true: Channels::zeros(),
-        omega_actual: PerRotor::zeros(),
-        omega_d: 0.0,
-    };
-    let mut at = 0;
-    for part in o.parts_mut() {
-        part.copy_from_slice(&v[at..at + part.len()]);
-        at += part.len();
-    }
-    Ok(o)
+    outputs::from_values(v, &OUTPUTS, "plant outputs")
 }
 
 // ---- parameters --------------------------------------------------------------------------------

@@ -150,11 +150,7 @@ impl CoSimModel for PlantFmu {
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
-        if self.store.set_real(vr, value) {
-            Ok(())
-        } else {
-            Err(ModelError::unknown_vr(vr))
-        }
+        self.store.put_real(vr, value)
     }
 
     fn set_real_run(&mut self, first_vr: u32, values: &[f64]) -> Result<bool, ModelError> {
@@ -162,17 +158,11 @@ impl CoSimModel for PlantFmu {
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        self.store
-            .integer(vr)
-            .ok_or_else(|| ModelError::unknown_vr(vr))
+        self.store.get_integer(vr)
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelError> {
-        if self.store.set_integer(vr, value) {
-            Ok(())
-        } else {
-            Err(ModelError::unknown_vr(vr))
-        }
+        self.store.put_integer(vr, value)
     }
 
     fn enter_initialization(&mut self, exp: &Experiment, _log: &mut Log) -> Result<(), ModelError> {

@@ -62,7 +62,7 @@ const FILTER_PHI: usize = 4;
 const FILTER_THETA: usize = 5;
 
 /// Everything the controller outputs (the controller FMU's outputs).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ControllerOutputs {
     pub omega_cmd: PerRotor,
     /// Commanded u_p = [u_z, τφ, τθ, τψ].

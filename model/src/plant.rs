@@ -38,7 +38,7 @@ pub enum PlantError {
 }
 
 /// Everything the plant outputs at one grid time (SPEC §2).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlantOutputs {
     /// Measurements: true state + sensor faults + noise, order x y z φ θ ψ ẋ ẏ ż p q r.
     pub y: Channels,
