@@ -18,7 +18,7 @@ use crate::labels::{
     INNER_UNITS, INPUT_UNITS, STATE_UNITS, labels, per_axis4, per_channel, per_inner_state,
     per_state,
 };
-use crate::{Block, LengthError, ParameterValue, outputs, physical};
+use crate::{Block, ParameterValue, outputs, physical};
 
 /// The model information of both standards' modelDescription.xml.
 pub const INFO: ModelInfo = ModelInfo::new("octorotor_ftc", "OctorotorFtc")
@@ -477,28 +477,7 @@ pub const OUTPUTS: [Block; ControllerOutputs::PARTS] = [
     Block::new("x_ref", vr::X_REF, 8),
 ];
 
-/// The outputs of one value-reference group (`100 · group`), as a slice indexed by `vr % 100`:
-/// the FMU's fast path of whole-vector reads.
-#[inline]
-pub fn output_block(o: &ControllerOutputs, group: u32) -> Option<&[f64]> {
-    outputs::block(o, vr::OMEGA_CMD, group)
-}
-
-/// The output with value reference `vr`, if it is one.
-#[inline]
-pub fn output(o: &ControllerOutputs, vr: u32) -> Option<f64> {
-    outputs::value(o, vr::OMEGA_CMD, vr)
-}
-
-/// The outputs in [`OUTPUTS`] order.
-pub fn output_values(o: &ControllerOutputs, out: &mut Vec<f64>) {
-    outputs::values(o, out)
-}
-
-/// The inverse of [`output_values`].
-pub fn outputs_from_values(v: &[f64]) -> Result<ControllerOutputs, LengthError> {
-    outputs::from_values(v, &OUTPUTS, "controller outputs")
-}
+outputs::output_functions!(ControllerOutputs, vr::OMEGA_CMD, "controller outputs");
 
 // ---- parameters --------------------------------------------------------------------------------
 

@@ -85,3 +85,34 @@ pub(crate) fn from_values<O: Parts>(
     });
     Ok(o)
 }
+
+/// The output functions of one FMU's interface module over its outputs type `$ty`, whose
+/// first part has the value-reference group `$first`: `output_block`, `output`,
+/// `output_values` and `outputs_from_values`, the same four for both FMUs.
+macro_rules! output_functions {
+    ($ty:ty, $first:expr, $what:literal) => {
+        /// The outputs of one value-reference group (`100 · group`), as a slice indexed by
+        /// `vr % 100`: the FMU's fast path of whole-vector reads.
+        #[inline]
+        pub fn output_block(o: &$ty, group: u32) -> Option<&[f64]> {
+            $crate::outputs::block(o, $first, group)
+        }
+
+        /// The output with value reference `vr`, if it is one.
+        #[inline]
+        pub fn output(o: &$ty, vr: u32) -> Option<f64> {
+            $crate::outputs::value(o, $first, vr)
+        }
+
+        /// The outputs in [`OUTPUTS`] order.
+        pub fn output_values(o: &$ty, out: &mut Vec<f64>) {
+            $crate::outputs::values(o, out)
+        }
+
+        /// The inverse of [`output_values`].
+        pub fn outputs_from_values(v: &[f64]) -> Result<$ty, $crate::LengthError> {
+            $crate::outputs::from_values(v, &OUTPUTS, $what)
+        }
+    };
+}
+pub(crate) use output_functions;

@@ -15,7 +15,7 @@ use octorotor::{FaultConfig, PlantOutputs, PlantParams};
 use crate::labels::{
     DRIFT_UNITS, INPUT_UNITS, STATE_UNITS, labels, per_axis, per_channel, per_rotor, per_state,
 };
-use crate::{Block, LengthError, ParameterRangeError, ParameterValue, outputs, physical};
+use crate::{Block, ParameterRangeError, ParameterValue, outputs, physical};
 
 /// The model information of both standards' modelDescription.xml.
 pub const INFO: ModelInfo = ModelInfo::new("octorotor_plant", "OctorotorPlant")
@@ -358,28 +358,7 @@ pub const OUTPUTS: [Block; PlantOutputs::PARTS] = [
     Block::new("Omega_d", vr::OMEGA_D, 1),
 ];
 
-/// The outputs of one value-reference group (`100 · group`), as a slice indexed by `vr % 100`:
-/// the FMU's fast path of whole-vector reads.
-#[inline]
-pub fn output_block(o: &PlantOutputs, group: u32) -> Option<&[f64]> {
-    outputs::block(o, vr::Y, group)
-}
-
-/// The output with value reference `vr`, if it is one.
-#[inline]
-pub fn output(o: &PlantOutputs, vr: u32) -> Option<f64> {
-    outputs::value(o, vr::Y, vr)
-}
-
-/// The outputs in [`OUTPUTS`] order.
-pub fn output_values(o: &PlantOutputs, out: &mut Vec<f64>) {
-    outputs::values(o, out)
-}
-
-/// The inverse of [`output_values`].
-pub fn outputs_from_values(v: &[f64]) -> Result<PlantOutputs, LengthError> {
-    outputs::from_values(v, &OUTPUTS, "plant outputs")
-}
+outputs::output_functions!(PlantOutputs, vr::Y, "plant outputs");
 
 // ---- parameters --------------------------------------------------------------------------------
 
