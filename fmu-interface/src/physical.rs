@@ -208,7 +208,6 @@ mod tests {
             };
             assert_eq!(row.plant.start, Some(start), "{name}");
         }
-        assert_eq!(CONTROLLER_COUNT, ROWS.len() - 1);
         assert_eq!(
             ROWS.iter()
                 .filter(|r| r.controller.is_none())

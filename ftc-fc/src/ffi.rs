@@ -73,7 +73,9 @@ pub struct Airframe {
 }
 
 impl Airframe {
-    /// The plant parameters, `None` for an unknown geometry code.
+    /// The plant parameters, `None` for an unknown geometry code. A plant parameter the
+    /// controller does not take keeps its default, so a new plant-only parameter leaves this
+    /// C struct (and the flight controller's ABI) as it is.
     pub fn params(&self) -> Option<PlantParams> {
         Some(PlantParams {
             m: self.m,
@@ -88,6 +90,7 @@ impl Airframe {
             omega_max: self.omega_max,
             tau_motor: self.tau_motor,
             geometry: Geometry::from_code(self.geometry)?,
+            ..PlantParams::DEFAULT
         })
     }
 }
