@@ -76,6 +76,10 @@ impl Airframe {
     /// The plant parameters, `None` for an unknown geometry code. A plant parameter the
     /// controller does not take keeps its default, so a new plant-only parameter leaves this
     /// C struct (and the flight controller's ABI) as it is.
+    #[allow(
+        clippy::needless_update,
+        reason = "every field is given today; the update keeps a new plant-only field compiling"
+    )]
     pub fn params(&self) -> Option<PlantParams> {
         Some(PlantParams {
             m: self.m,
