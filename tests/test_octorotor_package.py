@@ -17,7 +17,8 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 UNITLESS = {
     "octorotor_plant": {f"loe[{i}]" for i in range(1, 5)} | {f"rotor_loe[{i}]" for i in range(1, 9)},
     "octorotor_ftc": {f"delta[{i}]" for i in range(1, 5)}
-    | {"rho_bar", "gamma_scale", "sigma_scale", "eta_s", "rho_p", "k_rho", "rho_bar_max", "filter_zeta"},
+    | {"rho_bar", "gamma_scale", "sigma_scale", "eta_s", "rho_p", "k_rho", "rho_bar_max", "filter_zeta"}
+    | {"envelope_thrust_ratio_min", "envelope_thrust_ratio_max", "envelope_safety_factor"},
 }
 
 
