@@ -1,6 +1,6 @@
 //! A loaded FMU: unpacked directory, parsed description, loaded binary, resolved functions.
 
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -8,9 +8,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use libloading::Library;
 use tempfile::TempDir;
 
-use crate::archive::{self, MODEL_DESCRIPTION};
-use crate::description::{Expected, ModelDescription, ValueReference};
-use crate::error::Error;
+use fmi_import::archive::{self, c_text};
+use fmi_import::{Error, Expected};
+
+use crate::description::{ModelDescription, ValueReference};
 use crate::ffi::Api;
 use crate::instance::{Instance, InstanceOptions};
 
@@ -36,6 +37,7 @@ pub(crate) struct Shared {
     pub binary: PathBuf,
     pub guid: CString,
     pub resource_uri: CString,
+    pub resources: PathBuf,
     pub live_instances: AtomicUsize,
     dir: TempDir,
 }
@@ -50,30 +52,16 @@ impl Fmu {
     /// [`Error::IncompatibleBinary`].
     pub fn open(path: impl AsRef<Path>) -> Result<Fmu, Error> {
         let path = path.as_ref();
-        let dir = archive::unpack(path, archive::PLATFORM)?;
-
-        let md_path = dir.path().join(MODEL_DESCRIPTION);
-        let text = std::fs::read_to_string(&md_path).map_err(|source| Error::Io {
-            path: md_path.clone(),
-            source,
+        let archive::Opened {
+            library,
+            description,
+            binary,
+            resources,
+            dir,
+        } = archive::open(path, crate::PLATFORM, ModelDescription::parse, |d| {
+            &d.co_simulation.model_identifier
         })?;
-        let description = ModelDescription::parse(&text).map_err(|source| Error::Description {
-            file: format!("{}/{MODEL_DESCRIPTION}", path.display()),
-            source: Box::new(source),
-        })?;
-
         let cs = &description.co_simulation;
-        let entry = archive::binary_entry(&cs.model_identifier);
-        let binary = dir.path().join(&entry);
-        if !binary.is_file() {
-            return Err(Error::MissingBinary {
-                fmu: path.to_owned(),
-                entry,
-                model_identifier: cs.model_identifier.clone(),
-            });
-        }
-
-        let library = archive::load(&binary)?;
         // SAFETY: the binary is an FMI 2.0 FMU by its modelDescription.xml; the table is
         // stored next to the library and dropped before it (field order of `Shared`).
         let api = unsafe { crate::ffi::resolve(&library, &binary, cs)? };
@@ -81,10 +69,7 @@ impl Fmu {
 
         let no_nul = |what, s: &str| CString::new(s).map_err(|_| Error::NulInString { what });
         let guid = no_nul("the guid", &description.guid)?;
-        let resource_uri = no_nul(
-            "the resource directory",
-            &archive::file_uri(&dir.path().join("resources")),
-        )?;
+        let resource_uri = no_nul("the resource directory", &archive::file_uri(&resources))?;
 
         Ok(Fmu {
             shared: Arc::new(Shared {
@@ -95,6 +80,7 @@ impl Fmu {
                 binary,
                 guid,
                 resource_uri,
+                resources,
                 live_instances: AtomicUsize::new(0),
                 dir,
             }),
@@ -119,6 +105,11 @@ impl Fmu {
     /// The loaded shared object.
     pub fn binary_path(&self) -> &Path {
         &self.shared.binary
+    }
+
+    /// The unpacked `resources/` directory (it may not exist).
+    pub fn resource_dir(&self) -> &Path {
+        &self.shared.resources
     }
 
     /// The `fmuResourceLocation` passed to `fmi2Instantiate`.
@@ -184,17 +175,6 @@ impl std::fmt::Debug for Fmu {
     }
 }
 
-/// # Safety
-/// `p` is NULL or a NUL-terminated string.
-unsafe fn c_text(p: *const std::ffi::c_char) -> String {
-    if p.is_null() {
-        String::new()
-    } else {
-        // SAFETY: forwarded to the caller.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
 /// The binary must speak FMI 2.0 with the default types platform (the one this crate's
 /// ABI declarations assume).
 fn check_abi(api: &Api, binary: &Path) -> Result<(), Error> {
@@ -216,6 +196,7 @@ fn check_abi(api: &Api, binary: &Path) -> Result<(), Error> {
         None => Ok(()),
         Some(reason) => Err(Error::IncompatibleBinary {
             path: binary.to_owned(),
+            expected: "an FMI 2.0 binary with the default types platform",
             reason,
         }),
     }

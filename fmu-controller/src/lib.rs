@@ -1,9 +1,11 @@
 //! # Controller FMU `octorotor_ftc`
 //!
 //! The controllers of the `ftc` crate (`ftc::Controller`: the proposed FTC with observer design
-//! B or A, FTC-I, FTC-II, nominal) as an FMI 2.0 Co-Simulation FMU: measurements (and,
-//! optionally, a reference) in, rotor speed commands and every signal the metrics need out. This
-//! crate is a variable table ([`table`]) and a step function; the mathematics is `ftc`'s.
+//! B or A, FTC-I, FTC-II, nominal) as an FMI 2.0 and FMI 3.0 Co-Simulation FMU (one binary
+//! exports both): measurements (and, optionally, a reference) in, rotor speed commands and
+//! every signal the metrics need out. This crate is a step function on the interface
+//! `fmu_interface::controller` describes (its table, re-exported as [`table`]); the mathematics
+//! is `ftc`'s.
 //!
 //! - **SPEC §9 semantics**: before its first `fmi2DoStep` the FMU outputs the hover speed
 //!   √(m g / (8 b)) on every rotor and zeros elsewhere. `fmi2DoStep(t_k, h)` computes u from
@@ -23,25 +25,29 @@
 //! - No heap allocation in `fmi2DoStep`, `fmi2GetReal` or `fmi2SetReal` (a test counts).
 
 mod parsed_gains;
-pub mod table;
 
 use std::path::PathBuf;
 
-use fmi2::state::{Reader, Writer};
-use fmi2::store::Store;
-use fmi2::{CoSimModel, InstantiationInfo, Log, ModelError, ModelInfo, StepOutcome, Variable};
-use ftc::command_filter::CommandFilter;
+use fmi_core::state::{Reader, Writer};
+use fmi_core::store::Store;
+use fmi_core::{CoSimModel, InstantiationInfo, Interface, Log, ModelError, StepOutcome};
+use fmu_interface::controller::{
+    ENVELOPE_FIELDS, GainsOrigin, envelope_field, output, output_block,
+};
+use ftc::gains::{Fallback, GainsSource};
 use ftc::{
     Controller, ControllerConfig, ControllerError, ControllerInputs, ControllerKind,
     ControllerOutputs, Gains, Tunables,
 };
 use nalgebra::{SVector, Vector4};
-use octorotor::{Geometry, PlantParams};
+use octorotor::PlantParams;
 
+/// The FMU's variable table and value references (`fmu_interface::controller`).
+pub use fmu_interface::controller as table;
 pub use table::vr;
 
 /// Name of the gains file inside the FMU's `resources/`.
-pub const RESOURCE_GAINS: &str = "gains.toml";
+pub const RESOURCE_GAINS: &str = ftc::gains::RESOURCE_NAME;
 
 /// The controller FMU instance's model.
 pub struct ControllerFmu {
@@ -52,138 +58,93 @@ pub struct ControllerFmu {
     resource_dir: Option<PathBuf>,
     /// The controller, from `fmi2ExitInitializationMode` on.
     controller: Option<Controller>,
+    /// Where the controller's gains came from (`gains_source`), with the controller.
+    gains_origin: GainsOrigin,
 }
 
-/// Where the gains came from, for messages.
-enum GainsSource {
-    File(String),
-    Resources(PathBuf),
-    Compiled,
-}
+/// Where the gains came from, as the log and the errors say it.
+struct Source<'a>(&'a GainsSource, &'a str);
 
-impl std::fmt::Display for GainsSource {
+impl std::fmt::Display for Source<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            GainsSource::File(name) => write!(f, "gains_file = \"{name}\""),
+        match self.0 {
+            GainsSource::Given(_) => write!(f, "gains_file = \"{}\"", self.1),
             GainsSource::Resources(path) => write!(f, "the bundled gains file {}", path.display()),
-            GainsSource::Compiled => f.write_str("the gains compiled into the binary"),
+            GainsSource::Compiled(_) => f.write_str("the gains compiled into the binary"),
         }
     }
 }
 
 impl ControllerFmu {
-    fn real(&self, vr: u32) -> f64 {
-        self.store
-            .real(vr)
-            .unwrap_or_else(|| panic!("vr {vr} is a stored Real of the table"))
-    }
-
     fn boolean(&self, vr: u32) -> bool {
         self.store
             .boolean(vr)
             .unwrap_or_else(|| panic!("vr {vr} is a stored Boolean of the table"))
     }
 
-    fn integer(&self, vr: u32) -> i32 {
-        self.store
-            .integer(vr)
-            .unwrap_or_else(|| panic!("vr {vr} is a stored Integer of the table"))
-    }
-
     /// The controller code as set.
     pub fn kind(&self) -> Result<ControllerKind, ModelError> {
-        let code = self.integer(vr::CONTROLLER);
-        ControllerKind::from_code(code).ok_or_else(|| {
-            ModelError::invalid(format!(
-                "controller parameter `controller` = {code} is invalid: 0 proposed, \
-                 1 proposed-augmented, 2 ftc1, 3 ftc2, 4 nominal"
-            ))
-        })
+        table::read_kind(&self.store)
     }
 
     /// The plant parameters as set (the controller has no motor model: `tau_motor` = 0).
     pub fn params(&self) -> Result<PlantParams, ModelError> {
-        let code = self.integer(vr::GEOMETRY);
-        let geometry = Geometry::from_code(code).ok_or_else(|| {
-            ModelError::invalid(format!(
-                "plant parameter `geometry` = {code} is invalid: 0 = printed, 1 = star45, 2 = coaxial"
-            ))
-        })?;
-        Ok(PlantParams {
-            m: self.real(vr::M),
-            g: self.real(vr::G),
-            ixx: self.real(vr::IXX),
-            iyy: self.real(vr::IYY),
-            izz: self.real(vr::IZZ),
-            jr: self.real(vr::JR),
-            b: self.real(vr::B),
-            d: self.real(vr::D),
-            l: self.real(vr::L),
-            omega_max: self.real(vr::OMEGA_MAX),
-            tau_motor: 0.0,
-            geometry,
-        })
+        table::read_params(&self.store)
     }
 
     /// The tunables as set.
     pub fn tunables(&self) -> Tunables {
-        Tunables {
-            gamma_scale: self.real(vr::GAMMA_SCALE),
-            sigma_scale: self.real(vr::SIGMA_SCALE),
-            a_f: self.real(vr::A_F),
-            eta_s: self.real(vr::ETA_S),
-            rho_p: self.real(vr::RHO_P),
-            k_rho: self.real(vr::K_RHO),
-            rho_bar_max: self.real(vr::RHO_BAR_MAX),
-            smc_enabled: self.boolean(vr::SMC_ENABLED),
-            kp: self.real(vr::KP),
-            kd: self.real(vr::KD),
-            ki: self.real(vr::KI),
-            attitude_limit: self.real(vr::ATTITUDE_LIMIT),
-            uc_tau: self.real(vr::UC_TAU),
-            filter: CommandFilter {
-                omega: self.real(vr::FILTER_OMEGA),
-                zeta: self.real(vr::FILTER_ZETA),
-            },
-            use_builtin_reference: self.boolean(vr::USE_BUILTIN_REFERENCE),
-        }
+        table::read_tunables(&self.store)
     }
 
-    /// The gains: `gains_file`, else `resources/gains.toml`, else the compiled-in copy.
+    /// The gains: `gains_file`, else `resources/gains.toml`, else the compiled-in copy (the one
+    /// rule, `ftc::gains::locate`), parsed once per process per text; the source, as messages
+    /// name it.
     fn load_gains(&self, log: &mut Log) -> Result<(Gains, GainsSource), ModelError> {
-        if !self.gains_file.is_empty() {
-            let source = GainsSource::File(self.gains_file.clone());
-            let path = fmi2::uri::path_or_file_uri(&self.gains_file)
-                .ok_or_else(|| ModelError::invalid(format!("{source}: not a local file: URI")))?;
-            let gains = ftc::gains::read_file(&path)
-                .and_then(|text| parsed_gains::parse(&text).map_err(|e| e.in_file(&path)))
-                .map_err(|e| ModelError::invalid(format!("{source}: {e}")))?;
-            return Ok((gains, source));
-        }
-        let Some(dir) = &self.resource_dir else {
-            log.warning(format_args!(
+        let (gains, source) = self.locate_gains()?;
+        match &source {
+            GainsSource::Compiled(Fallback::NoResources) => log.warning(format_args!(
                 "no file: fmuResourceLocation was given; using the gains compiled into the \
                  binary (the same file as resources/{RESOURCE_GAINS})"
-            ));
-            return Ok((parsed_gains::bundled(), GainsSource::Compiled));
-        };
-        let path = dir.join(RESOURCE_GAINS);
-        match ftc::gains::read_file(&path) {
-            // A shipped file that reads but does not parse is an error, not a silent fallback.
-            Ok(text) => {
-                let source = GainsSource::Resources(path);
-                let gains = parsed_gains::parse(&text)
-                    .map_err(|e| ModelError::invalid(format!("{source}: {e}")))?;
-                Ok((gains, source))
-            }
-            Err(e) => {
+            )),
+            GainsSource::Compiled(Fallback::Unreadable { path, error }) => {
                 log.warning(format_args!(
-                    "cannot read {}: {e}; using the gains compiled into the binary",
+                    "cannot read {}: {error}; using the gains compiled into the binary",
                     path.display()
-                ));
-                Ok((parsed_gains::bundled(), GainsSource::Compiled))
+                ))
             }
+            _ => {}
         }
+        Ok((gains, source))
+    }
+
+    /// The gains `gains_file` and the resources give as set now, and their source; no logging.
+    fn locate_gains(&self) -> Result<(Gains, GainsSource), ModelError> {
+        let given = match self.gains_file.as_str() {
+            "" => None,
+            text => Some(fmi_core::uri::path_or_file_uri(text).ok_or_else(|| {
+                ModelError::invalid(format!("gains_file = \"{text}\": not a local file: URI"))
+            })?),
+        };
+        let located = ftc::gains::locate(
+            given.as_deref(),
+            self.resource_dir.as_deref(),
+            parsed_gains::parse,
+        );
+        located.map_err(|failed| {
+            let (source, e) = *failed;
+            ModelError::invalid(format!("{}: {e}", Source(&source, &self.gains_file)))
+        })
+    }
+
+    /// Field `i` of the envelope of the gains in use (the controller's; before it is built, the
+    /// gains `gains_file` names as set so far).
+    fn envelope_field(&self, i: usize) -> Result<f64, ModelError> {
+        let envelope = match &self.controller {
+            Some(c) => c.config().gains.envelope,
+            None => self.locate_gains()?.0.envelope,
+        };
+        Ok(envelope_field(&envelope, i).expect("i indexes ENVELOPE_FIELDS"))
     }
 
     fn inputs(&self) -> ControllerInputs {
@@ -194,50 +155,18 @@ impl ControllerFmu {
     }
 }
 
-/// The output with value reference `vr`, if it is one.
-#[inline]
-fn output(o: &ControllerOutputs, vr: u32) -> Option<f64> {
-    output_block(o, vr - vr % 100)?
-        .get((vr % 100) as usize)
-        .copied()
-}
-
-/// The outputs of one value-reference group (`100 · group`), as a slice indexed by `vr % 100`.
-#[inline]
-fn output_block(o: &ControllerOutputs, group: u32) -> Option<&[f64]> {
-    match group {
-        vr::OMEGA_CMD => Some(o.omega_cmd.as_slice()),
-        vr::U => Some(o.u.as_slice()),
-        vr::FA_HAT => Some(o.fa_hat.as_slice()),
-        vr::FS_HAT => Some(o.fs_hat.as_slice()),
-        vr::X_HAT => Some(o.x_hat.as_slice()),
-        vr::DELTA => Some(o.delta.as_slice()),
-        vr::RHO_BAR => Some(std::slice::from_ref(&o.rho_bar)),
-        vr::ATT_CMD => Some(o.att_cmd.as_slice()),
-        vr::X_REF => Some(o.x_ref.as_slice()),
-        _ => None,
-    }
-}
-
 impl CoSimModel for ControllerFmu {
-    const INFO: ModelInfo = ModelInfo::new("octorotor_ftc", "OctorotorFtc")
-        .description(
-            "Fault-tolerant octorotor controller (SPEC §4-§7): outer-loop PID, fault-estimation \
-             observer, linear feedback, fault compensation, adaptive integral sliding mode and \
-             control allocation; also FTC-I, FTC-II and a nominal controller",
-        )
-        .author("octoftc")
-        .version(env!("CARGO_PKG_VERSION"))
-        .default_experiment(0.0, 25.0, 0.001);
+    fn interface(_: &InstantiationInfo) -> Result<&'static Interface, ModelError> {
+        Ok(Interface::compiled(&table::INFO, &table::VARIABLES)?)
+    }
 
-    const VARIABLES: &'static [Variable] = &table::VARIABLES;
-
-    fn new(info: &InstantiationInfo) -> Result<Self, ModelError> {
+    fn new(info: &InstantiationInfo, _: &'static Interface) -> Result<Self, ModelError> {
         Ok(ControllerFmu {
             store: Store::new(&table::VARIABLES),
             gains_file: String::new(),
             resource_dir: info.resource_dir.clone(),
             controller: None,
+            gains_origin: GainsOrigin::Compiled,
         })
     }
 
@@ -253,6 +182,10 @@ impl CoSimModel for ControllerFmu {
         }
         if let Some(x) = self.store.real(vr) {
             return Ok(x);
+        }
+        let envelope_index = vr.wrapping_sub(vr::ENVELOPE) as usize;
+        if envelope_index < ENVELOPE_FIELDS.len() {
+            return self.envelope_field(envelope_index);
         }
         let value = match &self.controller {
             Some(_) => None,
@@ -276,7 +209,7 @@ impl CoSimModel for ControllerFmu {
         };
         let outputs = c.outputs();
         // Anything but an output (an input, a parameter or the time): the layer reads value by value.
-        Ok(fmi2::blocks::read_blocks(vrs, out, 100, |group| {
+        Ok(fmi_core::blocks::read_blocks(vrs, out, 100, |group| {
             output_block(outputs, group)
         }))
     }
@@ -286,17 +219,13 @@ impl CoSimModel for ControllerFmu {
             return Ok(false);
         };
         let outputs = c.outputs();
-        Ok(fmi2::blocks::read_run(first_vr, out, 100, |group| {
+        Ok(fmi_core::blocks::read_run(first_vr, out, 100, |group| {
             output_block(outputs, group)
         }))
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ModelError> {
-        if self.store.set_real(vr, value) {
-            Ok(())
-        } else {
-            Err(ModelError::unknown_vr(vr))
-        }
+        self.store.put_real(vr, value)
     }
 
     fn set_real_run(&mut self, first_vr: u32, values: &[f64]) -> Result<bool, ModelError> {
@@ -304,36 +233,28 @@ impl CoSimModel for ControllerFmu {
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, ModelError> {
-        self.store
-            .integer(vr)
-            .ok_or_else(|| ModelError::unknown_vr(vr))
+        self.store.get_integer(vr)
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelError> {
-        if self.store.set_integer(vr, value) {
-            Ok(())
-        } else {
-            Err(ModelError::unknown_vr(vr))
-        }
+        self.store.put_integer(vr, value)
     }
 
     fn get_boolean(&self, vr: u32) -> Result<bool, ModelError> {
-        self.store
-            .boolean(vr)
-            .ok_or_else(|| ModelError::unknown_vr(vr))
+        self.store.get_boolean(vr)
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), ModelError> {
-        if self.store.set_boolean(vr, value) {
-            Ok(())
-        } else {
-            Err(ModelError::unknown_vr(vr))
-        }
+        self.store.put_boolean(vr, value)
     }
 
     fn get_string(&self, vr: u32) -> Result<&str, ModelError> {
         match vr {
             vr::GAINS_FILE => Ok(&self.gains_file),
+            vr::GAINS_SOURCE => Ok(match &self.controller {
+                Some(_) => self.gains_origin.name(),
+                None => GainsOrigin::of(&self.locate_gains()?.1).name(),
+            }),
             _ => Err(ModelError::unknown_vr(vr)),
         }
     }
@@ -359,7 +280,8 @@ impl CoSimModel for ControllerFmu {
         tunables
             .validate()
             .map_err(|e| ModelError::invalid(e.to_string()))?;
-        let (gains, source) = self.load_gains(log)?;
+        let (gains, located) = self.load_gains(log)?;
+        let source = Source(&located, &self.gains_file).to_string();
         let controller = Controller::new(ControllerConfig {
             kind,
             params,
@@ -379,6 +301,7 @@ impl CoSimModel for ControllerFmu {
             kind.code()
         ));
         self.controller = Some(controller);
+        self.gains_origin = GainsOrigin::of(&located);
         Ok(())
     }
 
@@ -409,7 +332,7 @@ impl CoSimModel for ControllerFmu {
         self.store.save(&mut w);
         w.str(&self.gains_file);
         match &self.controller {
-            Some(c) => w.bool(true).bytes(&c.save()),
+            Some(c) => w.bool(true).bytes(&c.save()).str(self.gains_origin.name()),
             None => w.bool(false),
         };
     }
@@ -419,11 +342,15 @@ impl CoSimModel for ControllerFmu {
         let mut r = Reader::new(bytes);
         let store = self.store.restore(&mut r).map_err(bad)?;
         let gains_file = r.str().map_err(bad)?.to_string();
-        let controller = if r.bool().map_err(bad)? {
+        let (controller, gains_origin) = if r.bool().map_err(bad)? {
             let snapshot = r.bytes().map_err(bad)?;
-            Some(Controller::restore(snapshot).map_err(|e| bad(e.to_string()))?)
+            let controller = Controller::restore(snapshot).map_err(|e| bad(e.to_string()))?;
+            let origin = r.str().map_err(bad)?;
+            let origin = GainsOrigin::from_name(origin)
+                .ok_or_else(|| bad(format!("unknown gains source `{origin}`")))?;
+            (Some(controller), origin)
         } else {
-            None
+            (None, GainsOrigin::Compiled)
         };
         r.finish().map_err(bad)?;
         // The controller is built from the stored parameters: a re-signed buffer must not pair
@@ -434,6 +361,7 @@ impl CoSimModel for ControllerFmu {
                 gains_file: String::new(),
                 resource_dir: None,
                 controller: None,
+                gains_origin,
             };
             let config = c.config();
             if config.kind != stored.kind()?
@@ -450,6 +378,7 @@ impl CoSimModel for ControllerFmu {
         self.store = store;
         self.gains_file = gains_file;
         self.controller = controller;
+        self.gains_origin = gains_origin;
         Ok(())
     }
 }

@@ -3,8 +3,8 @@
 //! loop, validation and gains loading, FMUstate, and no allocation in the step path.
 
 use super::*;
-use fmi2::Experiment;
-use fmi2::table::{Causality, VarType};
+use fmi_core::Experiment;
+use fmi_core::table::{Causality, VarType, Variable};
 use octorotor::dynamics::State;
 use octorotor::{FaultConfig, Plant};
 use sim::fmu_names::{self, ParameterValue};
@@ -32,7 +32,7 @@ fn variable(name: &str) -> &'static Variable {
 }
 
 fn fresh() -> ControllerFmu {
-    ControllerFmu::new(&info(None)).unwrap()
+    ControllerFmu::new(&info(None), interface()).unwrap()
 }
 
 fn enter(fmu: &mut ControllerFmu) {
@@ -68,7 +68,7 @@ fn assert_bits_equal(a: &[f64], b: &[f64], what: &str) {
 
 fn init_error(fmu: &mut ControllerFmu) -> String {
     let err = fmu.exit_initialization(&mut Log::silent()).unwrap_err();
-    assert_eq!(err.kind, fmi2::ErrorKind::Invalid, "{err}");
+    assert_eq!(err.kind, fmi_core::ErrorKind::Invalid, "{err}");
     assert!(fmu.controller.is_none(), "nothing was initialised: {err}");
     err.message.into_owned()
 }
@@ -106,20 +106,27 @@ fn the_native_trace_columns_are_the_controller_outputs_in_value_reference_order(
 
 #[test]
 fn the_plant_parameters_it_takes_carry_the_plant_fmus_names_and_types() {
-    for (name, value) in fmu_names::physical_parameters(&PlantParams::default()) {
-        if name == "tau_motor" {
-            continue; // the design model has an ideal motor (SPEC §3)
-        }
+    // Which rows the controller takes is the interface's (`fmu_interface`'s physical rows, whose
+    // own test names the ones it leaves out); here: each it takes is the plant's, as the plant
+    // declares it, and is in this FMU's table that way.
+    let plant = fmu_names::physical_parameters(&PlantParams::default());
+    let taken = fmu_names::controller_physical_parameters(&PlantParams::default());
+    assert!(!taken.is_empty());
+    for (name, value) in taken {
+        assert!(
+            plant.contains(&(name.clone(), value)),
+            "{name} = {value:?} is not a plant parameter of that name, type and default"
+        );
         let v = variable(&name);
         assert_eq!(v.causality, Causality::Parameter, "{name}");
         match value {
             ParameterValue::Real(x) => {
                 assert_eq!(v.ty, VarType::Real, "{name}");
-                assert_eq!(v.start, Some(fmi2::Start::Real(x)), "{name}");
+                assert_eq!(v.start, Some(fmi_core::Start::Real(x)), "{name}");
             }
             ParameterValue::Integer(i) => {
                 assert_eq!(v.ty, VarType::Integer, "{name}");
-                assert_eq!(v.start, Some(fmi2::Start::Integer(i)), "{name}");
+                assert_eq!(v.start, Some(fmi_core::Start::Integer(i)), "{name}");
             }
         }
     }
@@ -286,12 +293,65 @@ fn a_gains_file_is_read_from_gains_file_or_the_resources_and_its_errors_name_it(
     let resources = dir.path().join("resources");
     std::fs::create_dir(&resources).unwrap();
     std::fs::copy(&broken, resources.join(RESOURCE_GAINS)).unwrap();
-    let mut fmu = ControllerFmu::new(&info(Some(resources.clone()))).unwrap();
+    let mut fmu = ControllerFmu::new(&info(Some(resources.clone())), interface()).unwrap();
     let message = init_error(&mut fmu);
     assert!(message.contains("bundled gains file"), "{message}");
     // An unreadable resources directory falls back to the compiled-in gains.
-    let mut fmu = ControllerFmu::new(&info(Some(dir.path().join("nowhere")))).unwrap();
+    let mut fmu = ControllerFmu::new(&info(Some(dir.path().join("nowhere"))), interface()).unwrap();
     fmu.exit_initialization(&mut Log::silent()).unwrap();
+}
+
+#[test]
+fn the_envelope_and_the_gains_source_are_asked_of_the_fmu_in_initialization_mode_and_after() {
+    use fmu_interface::controller::ENVELOPE_FIELDS;
+    let envelope = |fmu: &ControllerFmu| -> Vec<f64> {
+        (0..ENVELOPE_FIELDS.len())
+            .map(|i| fmu.get_real(vr::ENVELOPE + i as u32).unwrap())
+            .collect()
+    };
+    let bundled = Gains::bundled().envelope;
+    let bundled = [
+        bundled.angle_max,
+        bundled.rate_max,
+        bundled.thrust_ratio_min,
+        bundled.thrust_ratio_max,
+        bundled.safety_factor,
+    ];
+    // A gains file whose envelope is not the bundled one: what the FMU reports is the file's.
+    let dir = tempfile::tempdir().unwrap();
+    let mut gains = Gains::bundled();
+    gains.envelope.angle_max = 0.125;
+    gains.envelope.rate_max = 0.75;
+    let file = dir.path().join("narrow.toml");
+    std::fs::write(&file, gains.to_toml_string()).unwrap();
+    let mut fmu = fresh();
+    assert_eq!(fmu.get_string(vr::GAINS_SOURCE).unwrap(), "compiled");
+    assert_eq!(envelope(&fmu), bundled);
+    fmu.set_string(vr::GAINS_FILE, file.to_str().unwrap())
+        .unwrap();
+    fmu.set_boolean(vr::ALLOW_GAINS_MISMATCH, true).unwrap();
+    let narrow = [0.125, 0.75, bundled[2], bundled[3], bundled[4]];
+    assert_eq!(envelope(&fmu), narrow, "initialization mode");
+    assert_eq!(fmu.get_string(vr::GAINS_SOURCE).unwrap(), "gains_file");
+    fmu.exit_initialization(&mut Log::silent()).unwrap();
+    assert_eq!(envelope(&fmu), narrow, "after initialization");
+    assert_eq!(fmu.get_string(vr::GAINS_SOURCE).unwrap(), "gains_file");
+    // It survives a saved and restored state.
+    let mut saved = Vec::new();
+    fmu.save_state(&mut saved);
+    let mut other = fresh();
+    other.restore_state(&saved).unwrap();
+    assert_eq!(envelope(&other), narrow);
+    assert_eq!(other.get_string(vr::GAINS_SOURCE).unwrap(), "gains_file");
+    // The FMU's own resources/gains.toml.
+    let resources = dir.path().join("resources");
+    std::fs::create_dir(&resources).unwrap();
+    std::fs::copy(&file, resources.join(RESOURCE_GAINS)).unwrap();
+    let mut fmu = ControllerFmu::new(&info(Some(resources)), interface()).unwrap();
+    fmu.set_boolean(vr::ALLOW_GAINS_MISMATCH, true).unwrap();
+    fmu.exit_initialization(&mut Log::silent()).unwrap();
+    assert_eq!(envelope(&fmu), narrow);
+    assert_eq!(fmu.get_string(vr::GAINS_SOURCE).unwrap(), "resources");
 }
 
 #[test]
@@ -471,10 +531,15 @@ fn the_bulk_read_gives_what_reading_each_value_gives() {
 fn whole_arrays_read_and_write_what_each_value_gives() {
     let mut fmu = initialised(ControllerKind::Proposed);
     fmu.do_step(0.0, 1e-3, &mut Log::silent()).unwrap();
-    let runs = fmi2::conformance::check_real_runs(&mut fmu).unwrap();
+    let runs = fmi_core::conformance::check_real_runs(&mut fmu).unwrap();
     // Omega_cmd, u, fa_hat, fs_hat, x_hat, delta, att_cmd, x_ref read whole; y and ref written.
     assert_eq!((runs.read_whole, runs.written_whole), (8, 2));
     // Before initialization the layer reads the outputs value by value.
-    let before = fmi2::conformance::check_real_runs(&mut fresh()).unwrap();
+    let before = fmi_core::conformance::check_real_runs(&mut fresh()).unwrap();
     assert_eq!((before.read_whole, before.written_whole), (0, 2));
+}
+
+/// The FMU's interface (what the layer hands `new`).
+fn interface() -> &'static fmi_core::Interface {
+    fmi_core::interface::<ControllerFmu>().unwrap()
 }

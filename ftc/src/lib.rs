@@ -31,4 +31,4 @@ pub use fixed_gains::{FixedGains, FixedObserverGains};
 pub use gains::ObserverDesign;
 #[cfg(feature = "std")]
 pub use gains::{Gains, GainsError};
-pub use tunables::{ControllerKind, Tunables};
+pub use tunables::{ControllerKind, Tunables, Variant};

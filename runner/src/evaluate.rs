@@ -5,11 +5,11 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use ftc::Gains;
 use ftc::gains::Envelope;
 use octorotor::PlantParams;
 use octorotor::authority::available_control_authority;
 use octorotor::geometry::PerRotor;
+use sim::fmu_names::{ENVELOPE_FIELDS, GainsOrigin, envelope_from_fields};
 use sim::metrics::Accumulator;
 use sim::{Metrics, Sample, Termination, Trace};
 
@@ -25,34 +25,52 @@ pub struct GainsInfo {
 }
 
 impl GainsInfo {
-    /// `--gains F` if given, else the controller FMU's `resources/gains.toml`, else the gains
-    /// compiled into `ftc` (what the FMU itself falls back to).
+    /// The gains the controller FMU runs with, asked of the FMU: an instance is given the run's
+    /// `gains_file` (`--gains F`, if any) and initialised, and reports the envelope and where
+    /// its gains came from (`gains_file`, its `resources/gains.toml`, or the copy compiled into
+    /// it) as calculated parameters. The probe accepts gains made for another airframe
+    /// (`allow_gains_mismatch`): it asks for the envelope only, and the run itself checks the
+    /// match with the run's parameters.
     pub fn resolve(fmus: &ClosedLoopFmus, gains_file: Option<&PathBuf>) -> Result<Self> {
-        let (path, source) = match (gains_file, fmus.bundled_gains_file()) {
-            (Some(given), _) => (Some(given.clone()), given.display().to_string()),
-            (None, Some(inside)) => (
-                Some(inside),
-                format!(
-                    "{}: resources/gains.toml",
-                    fmus.controller().path().display()
-                ),
-            ),
-            (None, None) => (None, String::new()),
-        };
-        match path {
-            Some(path) => {
-                let gains = Gains::from_file(&path)
-                    .with_context(|| format!("reading the gains file `{}`", path.display()))?;
-                Ok(GainsInfo {
-                    envelope: gains.envelope,
-                    source,
-                })
-            }
-            None => Ok(GainsInfo {
-                envelope: Gains::bundled().envelope,
-                source: "bundled (ftc/gains/default.toml)".into(),
-            }),
+        let controller = fmus.controller();
+        let mut probe = crate::fmus::instantiate(&**controller, "gains")?;
+        probe.setup(None, 0.0, None)?;
+        let mut parameters = vec![("allow_gains_mismatch".to_string(), Value::Boolean(true))];
+        if let Some(path) = gains_file {
+            parameters.push((
+                "gains_file".to_string(),
+                Value::String(path.display().to_string()),
+            ));
         }
+        probe.set_parameters(&parameters)?;
+        probe.initialize().with_context(|| match gains_file {
+            Some(path) => format!("reading the gains file `{}`", path.display()),
+            None => format!(
+                "reading the gains of the controller FMU `{}`",
+                controller.path().display()
+            ),
+        })?;
+        let fields: Vec<(&str, usize)> = ENVELOPE_FIELDS.iter().map(|name| (*name, 1)).collect();
+        let mut envelope = [0.0; ENVELOPE_FIELDS.len()];
+        probe.read(&controller.reader(&fields)?, &mut envelope)?;
+        let origin = probe.get_string("gains_source")?;
+        let source = match (GainsOrigin::from_name(&origin), gains_file) {
+            (Some(GainsOrigin::GainsFile), Some(path)) => path.display().to_string(),
+            (Some(GainsOrigin::Resources), _) => format!(
+                "{}: resources/{}",
+                controller.path().display(),
+                ftc::gains::RESOURCE_NAME
+            ),
+            (Some(GainsOrigin::Compiled), _) => "bundled (ftc/gains/default.toml)".into(),
+            _ => anyhow::bail!(
+                "the controller FMU `{}` reports gains_source = \"{origin}\" (expected gains_file, resources or compiled)",
+                controller.path().display()
+            ),
+        };
+        Ok(GainsInfo {
+            envelope: envelope_from_fields(envelope),
+            source,
+        })
     }
 }
 

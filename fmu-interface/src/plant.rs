@@ -1,11 +1,31 @@
-//! The plant FMU's variable table (issue 3, item 4; SPEC §2).
+//! The plant FMU `octorotor_plant`'s interface (SPEC §2): its variable table, the order its
+//! outputs are recorded in, and its parameters under their FMU names — what the FMU, the native
+//! loop's reference (`sim::fmu_names`), the runner and the XML all read.
 //!
 //! Value references are `100 · group + index`: `y[3]` is vr 202, `loe[1]` is vr 3000, so a
 //! value reference says which signal it is, and a vector's elements are consecutive. Names are
 //! the parameter names of SPEC §2 and of `octorotor::FaultConfig` (1-based).
 
-use fmi2::blocks::{block, concat, total_len, with_units};
-use fmi2::{Variable, indexed_names};
+use fmi_core::blocks::{block, concat, total_len, with_units};
+use fmi_core::store::Store;
+use fmi_core::{ModelError, ModelInfo, Variable, indexed_names};
+use octorotor::dynamics::State;
+use octorotor::{FaultConfig, PlantOutputs, PlantParams};
+
+use crate::labels::{
+    DRIFT_UNITS, INPUT_UNITS, STATE_UNITS, labels, per_axis, per_channel, per_rotor, per_state,
+};
+use crate::{Block, ParameterRangeError, ParameterValue, outputs, physical};
+
+/// The model information of both standards' modelDescription.xml.
+pub const INFO: ModelInfo = ModelInfo::new("octorotor_plant", "OctorotorPlant")
+    .description(
+        "Octorotor of (44)-(49) with actuator, rotor and sensor faults, noise, wind and gusts \
+         (SPEC §2): rotor speeds in, measurements and the true signals out",
+    )
+    .author("octoftc")
+    .version(env!("CARGO_PKG_VERSION"))
+    .default_experiment(0.0, 25.0, 0.001);
 
 /// Value references: the first element of each group.
 pub mod vr {
@@ -29,7 +49,13 @@ pub mod vr {
     pub const OMEGA_MAX: u32 = 1900;
     pub const TAU_MOTOR: u32 = 2000;
     pub const GEOMETRY: u32 = 2100;
-    pub const X0: u32 = 2200;
+    /// Right after the physical parameters' block (2200 with its 12 rows), so that a new
+    /// physical parameter moves the initial state up instead of colliding with it.
+    pub const X0: u32 = crate::physical::vr(M, crate::physical::ROWS.len());
+    const _: () = assert!(
+        X0 + 100 <= LOE,
+        "the physical parameters and x0 have outgrown the room before the faults (vr 3000)"
+    );
     pub const LOE: u32 = 3000;
     pub const LOE_T0: u32 = 3100;
     pub const ROTOR_LOE: u32 = 3200;
@@ -49,54 +75,6 @@ pub mod vr {
 /// Hover speed √(m g / (8 b)) of the default parameters: the start value of `Omega[i]`, so a
 /// plant left unconnected hovers (a test checks it equals `PlantParams::default()`'s).
 pub const HOVER_SPEED: f64 = 448.447321321022;
-
-/// `[prefix + label + suffix]` for each label.
-macro_rules! labels {
-    ($pre:literal, $post:literal; $($label:literal)+) => {
-        [$(concat!($pre, $label, $post)),+]
-    };
-}
-
-/// One description per state / measured channel, in the order x y z φ θ ψ ẋ ẏ ż p q r.
-macro_rules! per_state {
-    ($pre:literal, $post:literal) => {
-        labels!($pre, $post; "x position" "y position" "altitude z" "roll angle φ"
-            "pitch angle θ" "yaw angle ψ" "velocity ẋ" "velocity ẏ" "vertical velocity ż"
-            "roll rate p" "pitch rate q" "yaw rate r")
-    };
-}
-
-/// One description per inner-loop input channel (u_z, τφ, τθ, τψ).
-macro_rules! per_channel {
-    ($pre:literal, $post:literal) => {
-        labels!($pre, $post; "u_z = τz/m − g" "the roll torque τφ" "the pitch torque τθ"
-            "the yaw torque τψ")
-    };
-}
-
-macro_rules! per_rotor {
-    ($pre:literal, $post:literal) => {
-        labels!($pre, $post; "1" "2" "3" "4" "5" "6" "7" "8")
-    };
-}
-
-macro_rules! per_axis {
-    ($pre:literal, $post:literal) => {
-        labels!($pre, $post; "x" "y" "z")
-    };
-}
-
-/// Units of the state and of each measured channel.
-const STATE_UNITS: [&str; 12] = [
-    "m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s",
-];
-/// Units of a drift rate on each measured channel (channel unit per second).
-const DRIFT_UNITS: [&str; 12] = [
-    "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "m/s2", "m/s2", "m/s2", "rad/s2", "rad/s2",
-    "rad/s2",
-];
-/// Units of u_p = [u_z, τφ, τθ, τψ].
-const INPUT_UNITS: [&str; 4] = ["m/s2", "N.m", "N.m", "N.m"];
 
 /// An output with no direct feed-through: the plant's outputs depend on its state only (the
 /// rotor commands act through the next step), so masters see no algebraic loop.
@@ -183,87 +161,9 @@ const OMEGA_D: [Variable; 1] = [OUTPUT
     .describe("Residual rotor speed Ω_d = −Ω1 − Ω2 + Ω3 + Ω4 − Ω5 − Ω6 + Ω7 + Ω8 of (45), of the actual speeds")
     .named("Omega_d", vr::OMEGA_D)];
 
-/// The physical constants (SPEC §2; the paper's Table 2 is empty, these are the stand-ins of
-/// docs/deviations.md D1).
-const PHYSICAL: [Variable; 12] = [
-    FIXED
-        .named("m", vr::M)
-        .start_num(1.64)
-        .unit("kg")
-        .min(0.0)
-        .describe("Mass (must be > 0)"),
-    FIXED
-        .named("g", vr::G)
-        .start_num(9.81)
-        .unit("m/s2")
-        .min(0.0)
-        .describe("Gravitational acceleration (must be > 0)"),
-    FIXED
-        .named("Ixx", vr::IXX)
-        .start_num(0.044)
-        .unit("kg.m2")
-        .min(0.0)
-        .nominal(0.044)
-        .describe("Roll moment of inertia (must be > 0)"),
-    FIXED
-        .named("Iyy", vr::IYY)
-        .start_num(0.044)
-        .unit("kg.m2")
-        .min(0.0)
-        .nominal(0.044)
-        .describe("Pitch moment of inertia (must be > 0)"),
-    FIXED
-        .named("Izz", vr::IZZ)
-        .start_num(0.088)
-        .unit("kg.m2")
-        .min(0.0)
-        .nominal(0.088)
-        .describe("Yaw moment of inertia (must be > 0)"),
-    FIXED
-        .named("Jr", vr::JR)
-        .start_num(9e-5)
-        .unit("kg.m2")
-        .min(0.0)
-        .nominal(9e-5)
-        .describe("Rotor moment of inertia of the gyroscopic term; 0 switches it off"),
-    FIXED
-        .named("b", vr::B)
-        .start_num(1e-5)
-        .unit("N.s2")
-        .min(0.0)
-        .nominal(1e-5)
-        .describe("Thrust coefficient: a rotor's thrust is b Ω² (must be > 0)"),
-    FIXED
-        .named("d", vr::D)
-        .start_num(3e-7)
-        .unit("N.m.s2")
-        .min(0.0)
-        .nominal(3e-7)
-        .describe("Drag coefficient: a rotor's yaw torque is d Ω² (must be > 0)"),
-    FIXED
-        .named("l", vr::L)
-        .start_num(0.4)
-        .unit("m")
-        .min(0.0)
-        .describe("Arm length (must be > 0)"),
-    FIXED
-        .named("Omega_max", vr::OMEGA_MAX)
-        .start_num(800.0)
-        .unit("rad/s")
-        .min(0.0)
-        .nominal(800.0)
-        .describe("Largest rotor speed; commands are clamped to [0, Omega_max]; must exceed the hover speed √(m g / (8 b))"),
-    FIXED
-        .named("tau_motor", vr::TAU_MOTOR)
-        .unit("s")
-        .min(0.0)
-        .describe("Time constant of the first-order motor lag; 0 = ideal motor, as in the paper"),
-    Variable::integer("geometry", vr::GEOMETRY)
-        .parameter(0.0)
-        .min(0.0)
-        .max(2.0)
-        .describe("Rotor map: 0 = B_Ω exactly as printed in (49) (default), 1 = the true 45° star, 2 = coaxial X8 (four arms, upper and lower rotor of opposite spin)"),
-];
+/// The physical constants (SPEC §2; the rows of `physical`: names, units, bounds, the
+/// defaults of `PlantParams::DEFAULT`).
+const PHYSICAL: [Variable; physical::ROWS.len()] = physical::block(vr::M, false);
 
 const X0: [Variable; 12] = with_units(
     block(
@@ -440,3 +340,219 @@ pub const LEN: usize = total_len(BLOCKS);
 
 /// The table, sorted by value reference.
 pub static VARIABLES: [Variable; LEN] = concat(BLOCKS);
+
+/// The hover speed of the start values is `Omega`'s start: a test checks it is
+/// `PlantParams::DEFAULT.hover_speed()` (a square root, which `const` cannot compute).
+const _: () = assert!(HOVER_SPEED > 0.0);
+
+// ---- outputs ---------------------------------------------------------------------------------
+
+/// The outputs, in the order a sample records them: one block per part of `PlantOutputs`
+/// (`PlantOutputs::parts`, whose count ties the two at compile time).
+pub const OUTPUTS: [Block; PlantOutputs::PARTS] = [
+    Block::new("y", vr::Y, 12),
+    Block::new("x_true", vr::X_TRUE, 12),
+    Block::new("fa_true", vr::FA_TRUE, 4),
+    Block::new("fs_true", vr::FS_TRUE, 12),
+    Block::new("Omega_actual", vr::OMEGA_ACTUAL, 8),
+    Block::new("Omega_d", vr::OMEGA_D, 1),
+];
+
+outputs::output_functions!(PlantOutputs, vr::Y, "plant outputs");
+
+// ---- parameters --------------------------------------------------------------------------------
+
+/// A fault or disturbance parameter vector of `FaultConfig` under its FMU name.
+struct FaultBlock {
+    name: &'static str,
+    vr: u32,
+    field: fn(&mut FaultConfig) -> &mut [f64],
+}
+
+/// The fault and disturbance vectors, in the order a master sets them (the table holds each as
+/// the block of the same name and value reference; a test checks both).
+const FAULTS: [FaultBlock; 12] = [
+    FaultBlock {
+        name: "loe",
+        vr: vr::LOE,
+        field: |f| &mut f.loe,
+    },
+    FaultBlock {
+        name: "loe_t0",
+        vr: vr::LOE_T0,
+        field: |f| &mut f.loe_t0,
+    },
+    FaultBlock {
+        name: "rotor_loe",
+        vr: vr::ROTOR_LOE,
+        field: |f| &mut f.rotor_loe,
+    },
+    FaultBlock {
+        name: "rotor_loe_t0",
+        vr: vr::ROTOR_LOE_T0,
+        field: |f| &mut f.rotor_loe_t0,
+    },
+    FaultBlock {
+        name: "sensor_bias",
+        vr: vr::SENSOR_BIAS,
+        field: |f| &mut f.sensor_bias,
+    },
+    FaultBlock {
+        name: "sensor_sine_amp",
+        vr: vr::SENSOR_SINE_AMP,
+        field: |f| &mut f.sensor_sine_amp,
+    },
+    FaultBlock {
+        name: "sensor_sine_freq",
+        vr: vr::SENSOR_SINE_FREQ,
+        field: |f| &mut f.sensor_sine_freq,
+    },
+    FaultBlock {
+        name: "sensor_drift",
+        vr: vr::SENSOR_DRIFT,
+        field: |f| &mut f.sensor_drift,
+    },
+    FaultBlock {
+        name: "sensor_t0",
+        vr: vr::SENSOR_T0,
+        field: |f| &mut f.sensor_t0,
+    },
+    FaultBlock {
+        name: "noise_std",
+        vr: vr::NOISE_STD,
+        field: |f| &mut f.noise_std,
+    },
+    FaultBlock {
+        name: "wind",
+        vr: vr::WIND,
+        field: |f| &mut f.wind,
+    },
+    FaultBlock {
+        name: "gust_std",
+        vr: vr::GUST_STD,
+        field: |f| &mut f.gust_std,
+    },
+];
+
+/// `name[1]`, …, `name[n]` (FMI structured names are 1-based).
+fn indexed(name: &str, values: &[f64], out: &mut Vec<(String, ParameterValue)>) {
+    for (i, v) in values.iter().enumerate() {
+        out.push((format!("{name}[{}]", i + 1), ParameterValue::Real(*v)));
+    }
+}
+
+/// The plant FMU's physical parameters (`m`, `Ixx`, …, `tau_motor`, `geometry`).
+pub fn physical_parameters(params: &PlantParams) -> Vec<(String, ParameterValue)> {
+    physical::values(params, false)
+}
+
+/// Every fault and disturbance of SPEC §2 under the plant FMU's names.
+pub fn fault_parameters(
+    faults: &FaultConfig,
+) -> Result<Vec<(String, ParameterValue)>, ParameterRangeError> {
+    let mut out = Vec::new();
+    let mut f = *faults;
+    for b in &FAULTS {
+        indexed(b.name, (b.field)(&mut f), &mut out);
+    }
+    out.push(("gust_tau".into(), ParameterValue::Real(f.gust_tau)));
+    let seed = i32::try_from(f.noise_seed).map_err(|_| ParameterRangeError {
+        name: "noise_seed",
+        value: f.noise_seed,
+        max: i32::MAX,
+    })?;
+    out.push(("noise_seed".into(), ParameterValue::Integer(seed)));
+    Ok(out)
+}
+
+/// Every parameter of the plant FMU for this plant: physical constants, `x0[1..12]`, faults.
+pub fn parameters(
+    params: &PlantParams,
+    faults: &FaultConfig,
+    x0: &State,
+) -> Result<Vec<(String, ParameterValue)>, ParameterRangeError> {
+    let mut out = physical_parameters(params);
+    indexed("x0", x0.as_slice(), &mut out);
+    out.extend(fault_parameters(faults)?);
+    Ok(out)
+}
+
+/// The physical parameters stored in the FMU, as `PlantParams`.
+pub fn read_params(store: &Store<LEN>) -> Result<PlantParams, ModelError> {
+    physical::read(store, vr::M, false)
+}
+
+/// The faults and disturbances stored in the FMU.
+pub fn read_faults(store: &Store<LEN>) -> Result<FaultConfig, ModelError> {
+    let mut f = FaultConfig::default();
+    for b in &FAULTS {
+        let field = (b.field)(&mut f);
+        for (k, x) in field.iter_mut().enumerate() {
+            *x = store
+                .real(b.vr + k as u32)
+                .unwrap_or_else(|| panic!("`{}[{}]` is a stored Real of the table", b.name, k + 1));
+        }
+    }
+    f.gust_tau = store
+        .real(vr::GUST_TAU)
+        .unwrap_or_else(|| panic!("`gust_tau` is a stored Real of the table"));
+    let seed = store
+        .integer(vr::NOISE_SEED)
+        .unwrap_or_else(|| panic!("`noise_seed` is a stored Integer of the table"));
+    f.noise_seed = u64::try_from(seed).map_err(|_| {
+        ModelError::invalid(format!(
+            "fault parameter `noise_seed` = {seed} is invalid: must be >= 0"
+        ))
+    })?;
+    Ok(f)
+}
+
+/// The initial state `x0[1..12]` stored in the FMU.
+pub fn read_x0(store: &Store<LEN>) -> State {
+    State::from(store.reals::<12>(vr::X0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi_core::table::Causality;
+
+    #[test]
+    fn every_output_of_the_table_is_in_its_block_in_recorded_order() {
+        let outputs: Vec<&str> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(crate::names(&OUTPUTS), outputs);
+        for b in &OUTPUTS {
+            let first = VARIABLES.iter().position(|v| v.vr == b.vr).unwrap();
+            assert!(
+                VARIABLES[first..first + b.len]
+                    .iter()
+                    .all(|v| v.causality == Causality::Output)
+            );
+        }
+    }
+
+    #[test]
+    fn every_fault_block_is_the_tables_block_of_its_name() {
+        let mut f = FaultConfig::default();
+        for b in &FAULTS {
+            let len = (b.field)(&mut f).len();
+            for k in 0..len {
+                let v = VARIABLES.iter().find(|v| v.vr == b.vr + k as u32).unwrap();
+                assert_eq!(v.name, format!("{}[{}]", b.name, k + 1));
+                assert_eq!(v.causality, Causality::Parameter);
+            }
+        }
+    }
+
+    #[test]
+    fn the_hover_speed_start_is_the_default_airframes() {
+        assert_eq!(
+            HOVER_SPEED.to_bits(),
+            PlantParams::DEFAULT.hover_speed().to_bits()
+        );
+    }
+}
