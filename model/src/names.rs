@@ -1,21 +1,8 @@
 //! Nearest-name suggestions for unknown parameter names (plant files, `--set`, sweeps).
 
-/// Levenshtein distance over chars (names are short).
+/// Levenshtein distance over chars (`strsim`'s).
 pub fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let above = row[j + 1];
-            row[j + 1] = (above + 1)
-                .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != cb));
-            diagonal = above;
-        }
-    }
-    row[b.len()]
+    strsim::levenshtein(a, b)
 }
 
 /// The known name closest to `name` (case-insensitive edit distance; ties go to the first).
