@@ -240,6 +240,27 @@ pub struct Outputs {
     pub rho_bar: f64,
 }
 
+/// What [`Controller::snapshot`] keeps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    pub time: f64,
+    pub initialised: bool,
+    pub state: Vec<f64>,
+    pub x_hat_initial: Vec<f64>,
+    pub outputs: Outputs,
+}
+
+impl Snapshot {
+    fn is_finite(&self) -> bool {
+        let o = &self.outputs;
+        self.time.is_finite()
+            && o.rho_bar.is_finite()
+            && [&self.state, &self.x_hat_initial, &o.u, &o.fa_hat, &o.fs_hat, &o.x_hat, &o.delta]
+                .iter()
+                .all(|v| v.iter().all(|x| x.is_finite()))
+    }
+}
+
 /// The controller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Controller {
@@ -543,6 +564,11 @@ impl Controller {
         self.time
     }
 
+    /// Whether the first step was taken (the outputs are the law's from then on).
+    pub fn is_started(&self) -> bool {
+        self.initialised
+    }
+
     pub fn warnings(&self) -> &[String] {
         &self.warnings
     }
@@ -577,6 +603,45 @@ impl Controller {
             });
         }
         self.state.copy_from_slice(state);
+        Ok(())
+    }
+
+    /// Everything a step reads of the past: the time, whether the first step was taken, the
+    /// state vector, x̂(0) and the outputs (an FMU state is this plus the parameters).
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            time: self.time,
+            initialised: self.initialised,
+            state: self.state.clone(),
+            x_hat_initial: self.x_hat_initial.clone(),
+            outputs: self.outputs.clone(),
+        }
+    }
+
+    /// Back to a [`snapshot`](Self::snapshot) of a controller of the same system, gains and
+    /// configuration; the next step continues bit for bit. On error nothing changes.
+    pub fn restore(&mut self, s: &Snapshot) -> Result<(), ControllerError> {
+        let o = &self.outputs;
+        let lengths = [
+            (s.state.len(), self.state.len()),
+            (s.x_hat_initial.len(), self.x_hat_initial.len()),
+            (s.outputs.u.len(), o.u.len()),
+            (s.outputs.fa_hat.len(), o.fa_hat.len()),
+            (s.outputs.fs_hat.len(), o.fs_hat.len()),
+            (s.outputs.x_hat.len(), o.x_hat.len()),
+            (s.outputs.delta.len(), o.delta.len()),
+        ];
+        if let Some(&(found, expected)) = lengths.iter().find(|(a, b)| a != b) {
+            return Err(ControllerError::Length { found, expected });
+        }
+        if !s.is_finite() {
+            return Err(ControllerError::NonFinite(s.time));
+        }
+        self.time = s.time;
+        self.initialised = s.initialised;
+        self.state.clone_from(&s.state);
+        self.x_hat_initial.clone_from(&s.x_hat_initial);
+        self.outputs.clone_from(&s.outputs);
         Ok(())
     }
 

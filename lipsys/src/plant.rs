@@ -292,6 +292,21 @@ impl Plant {
         Ok(())
     }
 
+    /// Moves the plant's clock to `t` (a start time other than 0, or a snapshot restored);
+    /// the outputs follow (the sensor faults depend on the time).
+    pub fn set_time(&mut self, t: f64) -> Result<(), PlantError> {
+        if !t.is_finite() {
+            return Err(PlantError::Parameter {
+                name: "time".into(),
+                value: t,
+                reason: "must be finite",
+            });
+        }
+        self.time = t;
+        self.update_outputs();
+        Ok(())
+    }
+
     /// The measurements: the clean sensors, then the faulty ones (with their faults).
     pub fn outputs(&self) -> &[f64] {
         &self.y

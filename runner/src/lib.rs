@@ -19,7 +19,8 @@
 //!   `paper` command;
 //! - [`quantiles`]: exact order statistics of a stream in bounded memory (the sweep summary);
 //! - [`params`]: sweep parameter names, checked against the FMUs' model descriptions;
-//!   [`sweep`]: grid and Monte-Carlo sweeps, shards and `merge`.
+//!   [`sweep`]: grid and Monte-Carlo sweeps, shards and `merge`;
+//! - [`system_fmus`]: the generated FMUs of a system file (`octoftc fmus`).
 
 pub mod evaluate;
 pub mod figures;
@@ -34,6 +35,7 @@ pub mod quantiles;
 pub mod report;
 pub mod spec;
 pub mod sweep;
+pub mod system_fmus;
 
 pub use master::ClosedLoopFmus;
 pub use spec::{ControllerChoice, RunSpec, Value};

@@ -34,6 +34,25 @@ enum Command {
     Sweep(SweepArgs),
     /// Joins the output directories of a sweep's shards into the sweep's result.
     Merge(MergeArgs),
+    /// The plant and FTC controller FMUs of a system file (FMI 2.0 and 3.0) and their SSP.
+    Fmus(FmusArgs),
+}
+
+#[derive(Args)]
+struct FmusArgs {
+    /// The system file (docs/synth.md, "The system file")
+    #[arg(long, value_name = "FILE")]
+    system: PathBuf,
+    /// Its gains file (`synth design --system FILE --out GAINS`)
+    #[arg(long, value_name = "GAINS")]
+    gains: PathBuf,
+    /// Where to write <name>_plant.fmu, <name>_ftc.fmu, fmi3/… and <name>.ssp
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// The folder of the generic binaries [default: $OCTOFTC_LIPSYS_BINARIES, else
+    /// lipsys-binaries/ beside octoftc, else target/fmu/lipsys-binaries]
+    #[arg(long, value_name = "DIR")]
+    binaries: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -177,6 +196,7 @@ fn main() -> ExitCode {
         Command::Paper(args) => paper(args),
         Command::Sweep(args) => sweep(args),
         Command::Merge(args) => merge(args),
+        Command::Fmus(args) => fmus(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -482,6 +502,25 @@ fn merge(args: MergeArgs) -> Result<()> {
     let dir = out.commit()?;
     if let Some(summary) = &written.summary {
         print_summary(summary, &dir);
+    }
+    Ok(())
+}
+
+fn fmus(args: FmusArgs) -> Result<()> {
+    let binaries = octoftc::system_fmus::locate(args.binaries.as_deref())?;
+    let written =
+        lipsys_fmu::package::write_fmus(&args.system, &args.gains, &binaries, &args.out)?;
+    let platforms = binaries
+        .iter()
+        .map(|b| b.platform.fmi2_folder)
+        .collect::<Vec<_>>()
+        .join(", ");
+    println!(
+        "the FMUs of the system `{}` ({platforms}; plant GUID {}, controller GUID {}):",
+        written.system, written.plant_guid, written.ftc_guid
+    );
+    for file in &written.files {
+        println!("  {}", file.display());
     }
     Ok(())
 }
