@@ -20,7 +20,8 @@
 //! - [`quantiles`]: exact order statistics of a stream in bounded memory (the sweep summary);
 //! - [`params`]: sweep parameter names, checked against the FMUs' model descriptions;
 //!   [`sweep`]: grid and Monte-Carlo sweeps, shards and `merge`;
-//! - [`system_fmus`]: the generated FMUs of a system file (`octoftc fmus`).
+//! - [`system_fmus`]: the generated FMUs of a system file (`octoftc fmus`); [`system_run`]:
+//!   their closed loop (`octoftc run --system`); [`system_report`]: its trace, metrics, figures.
 
 pub mod evaluate;
 pub mod figures;
@@ -36,6 +37,8 @@ pub mod report;
 pub mod spec;
 pub mod sweep;
 pub mod system_fmus;
+pub mod system_report;
+pub mod system_run;
 
 pub use master::ClosedLoopFmus;
 pub use spec::{ControllerChoice, RunSpec, Value};

@@ -160,12 +160,24 @@ struct FmuArgs {
 #[derive(Args)]
 struct RunArgs {
     /// fault_free, actuator, actuator_sensor, rotor_loss_1, rotor_loss_2_adjacent,
-    /// rotor_loss_2_opposite, noisy_actuator_sensor, rate_bias, wind
-    #[arg(long)]
-    scenario: String,
-    /// proposed, proposed-nosmc, proposed-augmented, ftc1, ftc2, nominal
-    #[arg(long)]
-    controller: String,
+    /// rotor_loss_2_opposite, noisy_actuator_sensor, rate_bias, wind (the octorotor's)
+    #[arg(long, required_unless_present = "system", conflicts_with = "system")]
+    scenario: Option<String>,
+    /// proposed, proposed-nosmc, proposed-augmented, ftc1, ftc2, nominal; with --system:
+    /// proposed, proposed-nosmc or linear [default there: proposed]
+    #[arg(long, required_unless_present = "system")]
+    controller: Option<String>,
+    /// Fly your own system instead of the octorotor: its generated FMUs (`octoftc fmus`),
+    /// with --gains its gains file; faults, setpoint and initial state by --set on the FMUs'
+    /// parameter names (fa.u=0.5, fs.theta_m.freq=0.5, r.theta_l=…, x0.theta_m=…)
+    #[arg(long, value_name = "FILE", requires = "gains")]
+    system: Option<PathBuf>,
+    /// With --system: the folder of the generic FMU binaries (as `octoftc fmus --binaries`)
+    #[arg(long, value_name = "DIR", requires = "system")]
+    binaries: Option<PathBuf>,
+    /// With --system: the communication step (s) [default: the system's design step]
+    #[arg(long, value_name = "S", requires = "system")]
+    step: Option<f64>,
     #[command(flatten)]
     fmus: FmuArgs,
     /// Output directory (written complete or not at all)
@@ -304,8 +316,11 @@ impl FmuArgs {
 }
 
 fn run(args: RunArgs) -> Result<()> {
-    let scenario = parse_scenario(&args.scenario)?;
-    let controller = parse_controller(&args.controller)?;
+    if args.system.is_some() {
+        return run_system(args);
+    }
+    let scenario = parse_scenario(args.scenario.as_deref().unwrap_or_default())?;
+    let controller = parse_controller(args.controller.as_deref().unwrap_or_default())?;
     let mut spec = RunSpec::new(scenario, controller);
     spec.duration = args.duration;
     spec.gains_file = args.fmus.gains_file()?;
@@ -522,5 +537,102 @@ fn fmus(args: FmusArgs) -> Result<()> {
     for file in &written.files {
         println!("  {}", file.display());
     }
+    Ok(())
+}
+
+/// `octoftc run --system FILE --gains GAINS`: the system's generated FMUs in closed loop.
+fn run_system(args: RunArgs) -> Result<()> {
+    use octoftc::system_report::{Accumulator, SystemTrace};
+    use octoftc::system_run::{Side, SystemFmus, SystemRun, fly};
+    let system = args.system.as_deref().expect("--system is given");
+    let gains = args.fmus.gains.as_deref().expect("clap: --system requires --gains");
+    if args.fmus.plant_fmu.is_some() || args.fmus.controller_fmu.is_some() || args.fmus.plant.is_some() {
+        anyhow::bail!("--system flies the system's own FMUs: --plant-fmu, --controller-fmu and --plant are the octorotor's");
+    }
+    let variant = match args.controller.as_deref().unwrap_or("proposed") {
+        name => lipsys::controller::Variant::ALL
+            .into_iter()
+            .find(|v| v.name() == name)
+            .ok_or_else(|| {
+                anyhow!("unknown controller `{name}` for a system; known: proposed, proposed-nosmc, linear")
+            })?,
+    };
+    let fmi = match args.fmus.fmi {
+        Some(3) => FmiVersion::Fmi3,
+        _ => FmiVersion::Fmi2,
+    };
+    let fmus = SystemFmus::generate(system, gains, args.binaries.as_deref(), fmi)?;
+    let mut spec = SystemRun::new(
+        args.duration,
+        args.step.unwrap_or(fmus.system.design.step),
+    )?;
+    spec.set(
+        Side::Ftc,
+        "controller".into(),
+        octoftc::Value::Integer(variant.code()),
+    );
+    for text in &args.set {
+        let (side, name, value) = fmus.resolve_set(text)?;
+        spec.set(side, name, value);
+    }
+    let out = OutputDir::create(&args.out, args.force)?;
+    let mut trace = match args.trace_every {
+        0 => None,
+        every => Some(SystemTrace::create(
+            &out.path().join("trace.csv"),
+            &fmus.system,
+            every,
+        )?),
+    };
+    let steps = spec.steps();
+    let mut metrics: Option<Accumulator> = None;
+    let flight = fly(&fmus, &spec, &mut |setup, s| {
+        metrics
+            .get_or_insert_with(|| Accumulator::new(&fmus.system, spec.duration, steps, setup))
+            .push(s, setup);
+        match &mut trace {
+            Some(t) => t.push(s),
+            None => Ok(()),
+        }
+    })?;
+    if let Some(t) = trace {
+        t.finish()?;
+    }
+    let metrics = metrics.unwrap_or_else(|| {
+        Accumulator::new(&fmus.system, spec.duration, steps, &flight.setup)
+    });
+    let parameters = spec
+        .plant
+        .iter()
+        .map(|(n, v)| (format!("plant.{n}"), v.to_string()))
+        .chain(spec.ftc.iter().map(|(n, v)| (format!("ftc.{n}"), v.to_string())))
+        .collect();
+    let result = metrics.finish(
+        &fmus.system,
+        &flight.setup,
+        &flight,
+        steps,
+        spec.step,
+        variant.name(),
+        (
+            system.display().to_string(),
+            gains.display().to_string(),
+            fmi.name(),
+        ),
+        parameters,
+    );
+    let text = serde_json::to_string_pretty(&result)? + "\n";
+    output::write_file(out.path(), "metrics.json", text.as_bytes())?;
+    metrics.figures(&fmus.system, &flight.setup, out.path())?;
+    let dir = out.commit()?;
+    let v = &result.verdict;
+    println!(
+        "{} × {}: {}{}; wrote {}",
+        fmus.system.name,
+        variant.name(),
+        if v.stable { "stable" } else { "NOT stable" },
+        v.stopped.as_deref().map(|s| format!(" ({s})")).unwrap_or_default(),
+        dir.display()
+    );
     Ok(())
 }
