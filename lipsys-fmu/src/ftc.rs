@@ -10,9 +10,7 @@ use std::sync::Arc;
 
 use fmi_core::state::{Reader, Writer};
 use fmi_core::{CoSimModel, InstantiationInfo, Interface, Log, ModelError, StepOutcome};
-use lipsys::controller::{
-    Controller, ControllerConfig, ControllerError, Outputs, Variant,
-};
+use lipsys::controller::{Controller, ControllerConfig, ControllerError, Outputs, Variant};
 
 use crate::definition::{self, FtcDefinition};
 use crate::layout::{FtcGroup as G, decode, ftc_misc};
@@ -217,7 +215,15 @@ impl CoSimModel for FtcModel {
                 let s = c.snapshot();
                 let o = &s.outputs;
                 w.bool(true).f64(s.time).bool(s.initialised);
-                for block in [&s.state, &s.x_hat_initial, &o.u, &o.fa_hat, &o.fs_hat, &o.x_hat, &o.delta] {
+                for block in [
+                    &s.state,
+                    &s.x_hat_initial,
+                    &o.u,
+                    &o.fa_hat,
+                    &o.fs_hat,
+                    &o.x_hat,
+                    &o.delta,
+                ] {
                     w.f64s(block);
                 }
                 w.f64(o.rho_bar);

@@ -188,18 +188,24 @@ pub fn plant_interface(sys: &System) -> Result<&'static Interface, ModelError> {
     let sensors = sys.sensor_names();
     let no_feedthrough = intern_vrs(&[]);
     t.group(G::Input as u32, "", &sys.inputs, |v, n| {
-        v.input(0.0).describe(text(format!("input `{n}`, held over each step")))
+        v.input(0.0)
+            .describe(text(format!("input `{n}`, held over each step")))
     });
     t.group(G::Disturbance as u32, "zeta.", &sys.disturbances, |v, n| {
-        v.input(0.0)
-            .describe(text(format!("disturbance `{n}` (a column of M), held over each step")))
+        v.input(0.0).describe(text(format!(
+            "disturbance `{n}` (a column of M), held over each step"
+        )))
     });
     t.group(G::Sensor as u32, "", &sensors, |v, n| {
         let faulty = sys.faulty.names.iter().any(|f| f == n);
-        let what = if faulty { "faulty sensor" } else { "clean sensor" };
-        v.output()
-            .depends_on(no_feedthrough)
-            .describe(text(format!("{what} `{n}`: its reading with its fault and noise")))
+        let what = if faulty {
+            "faulty sensor"
+        } else {
+            "clean sensor"
+        };
+        v.output().depends_on(no_feedthrough).describe(text(format!(
+            "{what} `{n}`: its reading with its fault and noise"
+        )))
     });
     t.group(G::State as u32, "x.", &sys.states, |v, n| {
         v.output()
@@ -218,7 +224,9 @@ pub fn plant_interface(sys: &System) -> Result<&'static Interface, ModelError> {
     });
     let onsets: Vec<String> = channels.iter().map(|c| format!("{c}.t0")).collect();
     t.group(G::ActuatorOnset as u32, "fa.", &onsets, |v, _| {
-        v.parameter(0.0).unit("s").describe("onset of the actuator fault")
+        v.parameter(0.0)
+            .unit("s")
+            .describe("onset of the actuator fault")
     });
     let faulty = &sys.faulty.names;
     t.group(G::SensorFault as u32, "fs.", faulty, |v, n| {
@@ -228,7 +236,9 @@ pub fn plant_interface(sys: &System) -> Result<&'static Interface, ModelError> {
     });
     let onsets: Vec<String> = faulty.iter().map(|s| format!("{s}.t0")).collect();
     t.group(G::SensorOnset as u32, "fs.", &onsets, |v, _| {
-        v.parameter(0.0).unit("s").describe("onset of the sensor fault")
+        v.parameter(0.0)
+            .unit("s")
+            .describe("onset of the sensor fault")
     });
     let freqs: Vec<String> = faulty.iter().map(|s| format!("{s}.freq")).collect();
     t.group(G::SensorFrequency as u32, "fs.", &freqs, |v, _| {
@@ -291,11 +301,16 @@ pub fn ftc_interface(sys: &System, gains_hash: &str) -> Result<&'static Interfac
                 .describe(text(format!("estimate of the actuator fault on `{n}`")))
         },
     );
-    t.group(G::SensorEstimate as u32, "fs_hat.", &sys.faulty.names, |v, n| {
-        v.output()
-            .depends_on(no_feedthrough)
-            .describe(text(format!("estimate of the fault of sensor `{n}`")))
-    });
+    t.group(
+        G::SensorEstimate as u32,
+        "fs_hat.",
+        &sys.faulty.names,
+        |v, n| {
+            v.output()
+                .depends_on(no_feedthrough)
+                .describe(text(format!("estimate of the fault of sensor `{n}`")))
+        },
+    );
     t.group(G::StateEstimate as u32, "xhat.", &sys.states, |v, n| {
         v.output()
             .depends_on(no_feedthrough)

@@ -218,7 +218,10 @@ fn write_fmus_into(
     let staging = tempfile::Builder::new()
         .prefix(".octoftc-fmus-")
         .tempdir_in(out)
-        .map_err(io(format!("creating a staging directory in {}", out.display())))?;
+        .map_err(io(format!(
+            "creating a staging directory in {}",
+            out.display()
+        )))?;
     let stage = staging.path();
     // The texts as read and validated, not the paths again (the files may change meanwhile).
     let resources_dir = stage.join(".resources");
@@ -360,7 +363,12 @@ pub fn ssd(sys: &System, plant_fmu: &str, ftc_fmu: &str) -> String {
 
 /// The `.ssp`: the SSD and the two FMI 2.0 FMUs, deterministic (fixed order and timestamps).
 fn write_ssp(sys: &System, plant: &Path, ftc: &Path, out: &Path) -> Result<(), FmusError> {
-    let name = |p: &Path| p.file_name().unwrap_or_default().to_string_lossy().into_owned();
+    let name = |p: &Path| {
+        p.file_name()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned()
+    };
     let (plant_name, ftc_name) = (name(plant), name(ftc));
     let mut entries = vec![(
         "SystemStructure.ssd".to_string(),

@@ -234,8 +234,7 @@ impl CoSimModel for PlantModel {
                 other => ModelError::invalid(other.to_string()),
             });
         let mut readings = std::mem::take(&mut self.readings);
-        let result =
-            result.and_then(|()| self.readings_of(&plant, self.sample + 1, &mut readings));
+        let result = result.and_then(|()| self.readings_of(&plant, self.sample + 1, &mut readings));
         match result {
             Ok(()) => {
                 self.sample += 1;

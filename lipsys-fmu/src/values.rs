@@ -110,7 +110,10 @@ impl Values {
             let below = v.min.is_some_and(|lo| x < lo);
             let above = v.max.is_some_and(|hi| x > hi);
             if !x.is_finite() || below || above {
-                return Err(format!("stored `{}` = {x} is not a value it accepts", v.name));
+                return Err(format!(
+                    "stored `{}` = {x} is not a value it accepts",
+                    v.name
+                ));
             }
         }
         Ok(out)

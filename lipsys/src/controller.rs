@@ -255,9 +255,17 @@ impl Snapshot {
         let o = &self.outputs;
         self.time.is_finite()
             && o.rho_bar.is_finite()
-            && [&self.state, &self.x_hat_initial, &o.u, &o.fa_hat, &o.fs_hat, &o.x_hat, &o.delta]
-                .iter()
-                .all(|v| v.iter().all(|x| x.is_finite()))
+            && [
+                &self.state,
+                &self.x_hat_initial,
+                &o.u,
+                &o.fa_hat,
+                &o.fs_hat,
+                &o.x_hat,
+                &o.delta,
+            ]
+            .iter()
+            .all(|v| v.iter().all(|x| x.is_finite()))
     }
 }
 

@@ -523,8 +523,7 @@ fn merge(args: MergeArgs) -> Result<()> {
 
 fn fmus(args: FmusArgs) -> Result<()> {
     let binaries = octoftc::system_fmus::locate(args.binaries.as_deref())?;
-    let written =
-        lipsys_fmu::package::write_fmus(&args.system, &args.gains, &binaries, &args.out)?;
+    let written = lipsys_fmu::package::write_fmus(&args.system, &args.gains, &binaries, &args.out)?;
     let platforms = binaries
         .iter()
         .map(|b| b.platform.fmi2_folder)
@@ -545,27 +544,39 @@ fn run_system(args: RunArgs) -> Result<()> {
     use octoftc::system_report::{Accumulator, SystemTrace};
     use octoftc::system_run::{Side, SystemFmus, SystemRun, fly};
     let system = args.system.as_deref().expect("--system is given");
-    let gains = args.fmus.gains.as_deref().expect("clap: --system requires --gains");
-    if args.fmus.plant_fmu.is_some() || args.fmus.controller_fmu.is_some() || args.fmus.plant.is_some() {
-        anyhow::bail!("--system flies the system's own FMUs: --plant-fmu, --controller-fmu and --plant are the octorotor's");
+    let gains = args
+        .fmus
+        .gains
+        .as_deref()
+        .expect("clap: --system requires --gains");
+    if args.fmus.plant_fmu.is_some()
+        || args.fmus.controller_fmu.is_some()
+        || args.fmus.plant.is_some()
+    {
+        anyhow::bail!(
+            "--system flies the system's own FMUs: --plant-fmu, --controller-fmu and --plant are the octorotor's"
+        );
     }
-    let variant = match args.controller.as_deref().unwrap_or("proposed") {
-        name => lipsys::controller::Variant::ALL
-            .into_iter()
-            .find(|v| v.name() == name)
-            .ok_or_else(|| {
-                anyhow!("unknown controller `{name}` for a system; known: proposed, proposed-nosmc, linear")
-            })?,
-    };
+    let name = args.controller.as_deref().unwrap_or("proposed");
+    let variant = lipsys::controller::Variant::ALL
+        .into_iter()
+        .find(|v| v.name() == name)
+        .ok_or_else(|| {
+            let known = lipsys::controller::Variant::ALL.map(|v| v.name());
+            let hint = octorotor::names::nearest(name, &known)
+                .map(|n| format!("; did you mean `{n}`?"))
+                .unwrap_or_default();
+            anyhow!(
+                "unknown controller `{name}` for a system{hint} (known: {})",
+                known.join(", ")
+            )
+        })?;
     let fmi = match args.fmus.fmi {
         Some(3) => FmiVersion::Fmi3,
         _ => FmiVersion::Fmi2,
     };
     let fmus = SystemFmus::generate(system, gains, args.binaries.as_deref(), fmi)?;
-    let mut spec = SystemRun::new(
-        args.duration,
-        args.step.unwrap_or(fmus.system.design.step),
-    )?;
+    let mut spec = SystemRun::new(args.duration, args.step.unwrap_or(fmus.system.design.step))?;
     spec.set(
         Side::Ftc,
         "controller".into(),
@@ -598,14 +609,17 @@ fn run_system(args: RunArgs) -> Result<()> {
     if let Some(t) = trace {
         t.finish()?;
     }
-    let metrics = metrics.unwrap_or_else(|| {
-        Accumulator::new(&fmus.system, spec.duration, steps, &flight.setup)
-    });
+    let metrics = metrics
+        .unwrap_or_else(|| Accumulator::new(&fmus.system, spec.duration, steps, &flight.setup));
     let parameters = spec
         .plant
         .iter()
         .map(|(n, v)| (format!("plant.{n}"), v.to_string()))
-        .chain(spec.ftc.iter().map(|(n, v)| (format!("ftc.{n}"), v.to_string())))
+        .chain(
+            spec.ftc
+                .iter()
+                .map(|(n, v)| (format!("ftc.{n}"), v.to_string())),
+        )
         .collect();
     let result = metrics.finish(
         &fmus.system,
@@ -631,7 +645,10 @@ fn run_system(args: RunArgs) -> Result<()> {
         fmus.system.name,
         variant.name(),
         if v.stable { "stable" } else { "NOT stable" },
-        v.stopped.as_deref().map(|s| format!(" ({s})")).unwrap_or_default(),
+        v.stopped
+            .as_deref()
+            .map(|s| format!(" ({s})"))
+            .unwrap_or_default(),
         dir.display()
     );
     Ok(())

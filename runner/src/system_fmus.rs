@@ -43,9 +43,12 @@ pub fn binaries_in(dir: &Path) -> Vec<PlatformBinaries> {
     PLATFORMS
         .iter()
         .filter_map(|p| {
-            let file = |model: &str| dir.join(p.fmi2_folder).join(format!("lipsys_{model}.{}", p.extension));
+            let file = |model: &str| {
+                dir.join(p.fmi2_folder)
+                    .join(format!("lipsys_{model}.{}", p.extension))
+            };
             let (plant, ftc) = (file("plant"), file("ftc"));
-            (plant.is_file() && ftc.is_file()).then(|| PlatformBinaries {
+            (plant.is_file() && ftc.is_file()).then_some(PlatformBinaries {
                 platform: *p,
                 plant,
                 ftc,

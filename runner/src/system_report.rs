@@ -203,7 +203,12 @@ impl Accumulator {
                 &self.actuator,
                 &setup.actuator_faults,
             ),
-            ("sensor", &sys.faulty.names, &self.sensor, &setup.sensor_faults),
+            (
+                "sensor",
+                &sys.faulty.names,
+                &self.sensor,
+                &setup.sensor_faults,
+            ),
         ] {
             for ((name, (from_onset, settled)), f) in names.iter().zip(rms).zip(faults) {
                 fault_estimation_rms.push(FaultRms {
@@ -254,12 +259,13 @@ impl Accumulator {
 
     /// `states.{png,svg}` and `estimates.{png,svg}` in `dir`.
     pub fn figures(&self, sys: &System, setup: &Setup, dir: &Path) -> Result<()> {
-        let series = |label: String, color: usize, style: Style, f: &dyn Fn(&Sample) -> f64| Series {
-            label,
-            color: plots::PALETTE[color % plots::PALETTE.len()],
-            style,
-            points: self.kept.iter().map(|s| (s.t, f(s))).collect(),
-        };
+        let series =
+            |label: String, color: usize, style: Style, f: &dyn Fn(&Sample) -> f64| Series {
+                label,
+                color: plots::PALETTE[color % plots::PALETTE.len()],
+                style,
+                points: self.kept.iter().map(|s| (s.t, f(s))).collect(),
+            };
         let end = self.kept.last().map_or(0.0, |s| s.t);
         let onsets: Vec<(f64, String)> = onset_of(&setup.actuator_faults)
             .chain(onset_of(&setup.sensor_faults))

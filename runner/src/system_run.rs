@@ -58,7 +58,9 @@ impl SystemFmus {
     pub fn open(plant_path: &Path, ftc_path: &Path) -> Result<Self> {
         let plant = fmus::open(plant_path)?;
         let ftc = fmus::open(ftc_path)?;
-        let text_path = plant.resource_dir().join(lipsys_fmu::definition::SYSTEM_FILE);
+        let text_path = plant
+            .resource_dir()
+            .join(lipsys_fmu::definition::SYSTEM_FILE);
         let text = std::fs::read_to_string(&text_path).with_context(|| {
             format!(
                 "`{}` is not a generated FMU of a system file: no resources/{}",
@@ -66,8 +68,8 @@ impl SystemFmus {
                 lipsys_fmu::definition::SYSTEM_FILE
             )
         })?;
-        let system = System::from_toml_str(&text)
-            .map_err(|e| anyhow!("{}: {e}", text_path.display()))?;
+        let system =
+            System::from_toml_str(&text).map_err(|e| anyhow!("{}: {e}", text_path.display()))?;
         Ok(SystemFmus {
             system,
             plant,
@@ -121,16 +123,17 @@ impl SystemFmus {
             Side::Ftc => &self.ftc,
         };
         let info = fmu.variable(bare)?;
-        let value = match info.var_type {
-            fmi_import::description::VarType::Integer => value
-                .parse::<i32>()
-                .map(Value::Integer)
-                .map_err(|_| anyhow!("--set `{text}`: `{value}` is not an integer"))?,
-            _ => match value.parse::<f64>() {
-                Ok(v) if v.is_finite() => Value::Real(v),
-                _ => bail!("--set `{text}`: `{value}` is not a finite number"),
-            },
-        };
+        let value =
+            match info.var_type {
+                fmi_import::description::VarType::Integer => value
+                    .parse::<i32>()
+                    .map(Value::Integer)
+                    .map_err(|_| anyhow!("--set `{text}`: `{value}` is not an integer"))?,
+                _ => match value.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Value::Real(v),
+                    _ => bail!("--set `{text}`: `{value}` is not a finite number"),
+                },
+            };
         Ok((*side, bare.to_string(), value))
     }
 }
@@ -251,12 +254,23 @@ fn faults(
         read_once(slave, &reader(fmu, &names)?)
     };
     let a = read(slave, prefixed("fa.", channels))?;
-    let a0 = read(slave, channels.iter().map(|c| format!("fa.{c}.t0")).collect())?;
+    let a0 = read(
+        slave,
+        channels.iter().map(|c| format!("fa.{c}.t0")).collect(),
+    )?;
     let s = read(slave, prefixed("fs.", sensors))?;
-    let s0 = read(slave, sensors.iter().map(|c| format!("fs.{c}.t0")).collect())?;
-    let hz = read(slave, sensors.iter().map(|c| format!("fs.{c}.freq")).collect())?;
+    let s0 = read(
+        slave,
+        sensors.iter().map(|c| format!("fs.{c}.t0")).collect(),
+    )?;
+    let hz = read(
+        slave,
+        sensors.iter().map(|c| format!("fs.{c}.freq")).collect(),
+    )?;
     Ok((
-        (0..a.len()).map(|k| FaultSignal::step(a[k], a0[k])).collect(),
+        (0..a.len())
+            .map(|k| FaultSignal::step(a[k], a0[k]))
+            .collect(),
         (0..s.len())
             .map(|k| FaultSignal::sine(s[k], s0[k], hz[k]))
             .collect(),
@@ -299,7 +313,10 @@ pub fn fly(
         .collect();
     let out_reader = reader(&fmus.ftc, &ftc_outputs)?;
     let u_writer = writer(&fmus.plant, &sys.inputs)?;
-    let setpoint = read_once(ftc.as_mut(), &reader(&fmus.ftc, &prefixed("r.", &sys.states))?)?;
+    let setpoint = read_once(
+        ftc.as_mut(),
+        &reader(&fmus.ftc, &prefixed("r.", &sys.states))?,
+    )?;
     let (actuator_faults, sensor_faults) = faults(plant.as_mut(), &fmus.plant, sys)?;
     let setup = Setup {
         setpoint,
@@ -307,7 +324,12 @@ pub fn fly(
         sensor_faults,
     };
 
-    let (n, m, qa, pf) = (sys.n(), sys.m(), sys.actuator_channels.len(), sys.faulty.names.len());
+    let (n, m, qa, pf) = (
+        sys.n(),
+        sys.m(),
+        sys.actuator_channels.len(),
+        sys.faulty.names.len(),
+    );
     let mut s = Sample {
         t: 0.0,
         x: vec![0.0; n],

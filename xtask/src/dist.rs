@@ -38,7 +38,7 @@ use crate::{fmus, interrupt, paper, qemu, release, setup, wine};
 const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// Files of the repository copied into each archive: `(path in the archive, path in the repo)`.
-const REPOSITORY_FILES: [(&str, &str); 6] = [
+const REPOSITORY_FILES: [(&str, &str); 10] = [
     ("README.md", "README.md"),
     ("LICENSE-MIT", "LICENSE-MIT"),
     ("LICENSE-APACHE", "LICENSE-APACHE"),
@@ -54,6 +54,31 @@ const REPOSITORY_FILES: [(&str, &str); 6] = [
         "examples/coaxial_gains.toml",
         "runner/tests/data/coaxial_gains.toml",
     ),
+    // A system file of one's own, with its designed gains: `octoftc fmus --system` and
+    // `octoftc run --system` (README). The archive's test flies the first.
+    (SYSTEM_FILE, SYSTEM_FILE),
+    (SYSTEM_GAINS, SYSTEM_GAINS),
+    (
+        "examples/systems/robot_arm.toml",
+        "examples/systems/robot_arm.toml",
+    ),
+    (
+        "examples/systems/gains/robot_arm.toml",
+        "examples/systems/gains/robot_arm.toml",
+    ),
+];
+
+/// The system file each archive's test flies through FMUs generated from it, and its gains
+/// (the same path inside the archive as in the repository).
+const SYSTEM_FILE: &str = "examples/systems/flexible_joint.toml";
+const SYSTEM_GAINS: &str = "examples/systems/gains/flexible_joint.toml";
+/// Its faults: an actuator step and a sensor sine from t = 2 s (docs/fmi.md's example).
+const SYSTEM_FAULTS: [&str; 5] = [
+    "fa.u=0.5",
+    "fa.u.t0=2",
+    "fs.theta_m=0.1",
+    "fs.theta_m.t0=2",
+    "fs.theta_m.freq=0.5",
 ];
 
 /// Debian's DejaVu Sans and its copyright file (`fonts-dejavu-core`).
@@ -149,9 +174,20 @@ pub fn run(root: &Path) -> Result<()> {
             .arg(&reference),
         "the host's octoftc paper",
     )?;
+    let system_reference = scratch.path().join("host-system");
+    run_checked(
+        Command::new(&host_octoftc)
+            .args(system_run_args(root, &system_reference, false))
+            .env("OCTOFTC_LIPSYS_BINARIES", fmus::system_binaries_dir(root)),
+        "the host's octoftc run --system",
+    )?;
+    let references = References {
+        paper: reference,
+        system: system_reference,
+    };
     for archive in &archives {
         interrupt::check()?;
-        test(root, archive, &reference, scratch.path())?;
+        test(root, archive, &references, scratch.path())?;
     }
     println!(
         "dist figures: {} archives built and tested in {:.0} s",
@@ -179,6 +215,19 @@ fn assemble(
     let fmu_dir = fmus::target_dir(root).join("fmu");
     for file in FMU_FILES {
         copy(&fmu_dir.join(file), &staging.join("fmu").join(file))?;
+    }
+    // The generic binaries `octoftc fmus --system` packages (it looks in <bin>/../fmu/).
+    for platform in Platform::defaults()? {
+        let folder = fmus::system_binaries_folder(&platform);
+        for entry in std::fs::read_dir(fmus::system_binaries_dir(root).join(folder))
+            .with_context(|| format!("the generic binaries of {folder} (cargo xtask fmus)"))?
+        {
+            let file = entry?.path();
+            let inside = Path::new(fmus::SYSTEM_BINARIES_FOLDER)
+                .join(folder)
+                .join(file.file_name().context("a binary has a file name")?);
+            copy(&file, &staging.join("fmu").join(inside))?;
+        }
     }
     for (inside, repo) in REPOSITORY_FILES {
         copy(&root.join(repo), &staging.join(inside))?;
@@ -389,13 +438,35 @@ fn unpack(archive: &Archive, dir: &Path) -> Result<PathBuf> {
     Ok(dir.join(&archive.name))
 }
 
-/// Unpacks `archive`, verifies its checksums and runs its tools where this machine can.
-fn test(root: &Path, archive: &Archive, reference: &Path, scratch: &Path) -> Result<()> {
+/// The host's own results each archive's must reproduce.
+struct References {
+    /// `octoftc paper` through the host's packaged FMUs.
+    paper: PathBuf,
+    /// `octoftc run --system` of [`SYSTEM_FILE`] through FMUs generated from it.
+    system: PathBuf,
+}
+
+/// Unpacks `archive`, verifies its checksums and runs its tools where this machine can: its
+/// `paper` through its own octorotor FMUs, and `fmus --system` + `run --system` of
+/// [`SYSTEM_FILE`], which package and fly that platform's generic binaries.
+fn test(root: &Path, archive: &Archive, references: &References, scratch: &Path) -> Result<()> {
     let started = Instant::now();
     let tuple = archive.platform.fmi3_folder;
     let folder = unpack(archive, &scratch.join(format!("unpacked-{tuple}")))?;
     let files = verify_sha256_list(&folder)?;
     let out = scratch.join(format!("paper-{tuple}"));
+    let system_out = scratch.join(format!("system-{tuple}"));
+    let windows = archive.platform == WIN64;
+    let system_commands = [
+        (
+            system_fmus_args(&folder, &system_out.join("fmus"), windows),
+            "the archive's octoftc fmus --system",
+        ),
+        (
+            system_run_args(&folder, &system_out.join("run"), windows),
+            "the archive's octoftc run --system",
+        ),
+    ];
     let octoftc = folder
         .join("bin")
         .join(archive.platform.executable_file("octoftc"));
@@ -438,6 +509,9 @@ fn test(root: &Path, archive: &Archive, reference: &Path, scratch: &Path) -> Res
                     font_note = "the system font";
                 }
             }
+            for (args, what) in &system_commands {
+                run_checked(Command::new(&octoftc).args(args).current_dir(&folder), what)?;
+            }
             0.0
         }
         p if p == AARCH64_LINUX => {
@@ -450,6 +524,16 @@ fn test(root: &Path, archive: &Archive, reference: &Path, scratch: &Path) -> Res
                     .env_remove("OCTOFTC_FONT"),
                 "the archive's aarch64 octoftc paper under qemu",
             )?;
+            for (args, what) in &system_commands {
+                run_checked(
+                    Command::new(qemu::QEMU)
+                        .args(["-L", qemu::SYSROOT])
+                        .arg(&octoftc)
+                        .args(args)
+                        .current_dir(&folder),
+                    what,
+                )?;
+            }
             qemu::TOLERANCE
         }
         p if p == WIN64 => {
@@ -457,15 +541,45 @@ fn test(root: &Path, archive: &Archive, reference: &Path, scratch: &Path) -> Res
             let server = wine::Wine::start(&fmus::target_dir(root).join("wine-dist"))?;
             // No OCTOFTC_FONT: the archive's own font must be found beside octoftc.exe.
             server.run(&octoftc, &paper_args(&folder, &out, true), &[])?;
+            for (args, _) in &system_commands {
+                server.run(&octoftc, args, &[])?;
+            }
             wine::TOLERANCE
         }
         other => bail!("no test for the {} archive", other.name()),
     };
     let mut agreement = Agreement::new();
     for file in ["metrics.csv", "claims.json"] {
-        let a = compare::files(reference, &out, file, tolerance, &FILE_LOCATIONS)
+        let a = compare::files(&references.paper, &out, file, tolerance, &FILE_LOCATIONS)
             .with_context(|| format!("{file} of the {tuple} archive's paper against the host's"))?;
         agreement.merge(&a);
+    }
+    let mut system_agreement = Agreement::new();
+    for file in ["metrics.json", "trace.csv"] {
+        let a = compare::files(
+            &references.system,
+            &system_out.join("run"),
+            file,
+            tolerance,
+            &SYSTEM_FILE_LOCATIONS,
+        )
+        .with_context(|| {
+            format!("{file} of the {tuple} archive's run --system against the host's")
+        })?;
+        system_agreement.merge(&a);
+    }
+    for fmu in [
+        "flexible_joint_plant.fmu",
+        "fmi3/flexible_joint_ftc.fmu",
+        "flexible_joint.ssp",
+    ] {
+        let file = system_out.join("fmus").join(fmu);
+        if !file.is_file() {
+            bail!(
+                "the {tuple} archive's octoftc fmus --system wrote no {}",
+                file.display()
+            );
+        }
     }
     let mut synth_note = String::from("no synth");
     let synth = folder
@@ -488,9 +602,11 @@ fn test(root: &Path, archive: &Archive, reference: &Path, scratch: &Path) -> Res
         );
     }
     println!(
-        "dist {tuple}: {files} files match SHA256SUMS; octoftc paper (figures with {font_note}) against the host's: {} numbers, {} (tolerance {tolerance:e}); {synth_note}; {:.0} s",
+        "dist {tuple}: {files} files match SHA256SUMS; octoftc paper (figures with {font_note}) against the host's: {} numbers, {} (tolerance {tolerance:e}); its run --system of {SYSTEM_FILE} through FMUs it generated: {} numbers, {}; {synth_note}; {:.0} s",
         agreement.numbers,
         agreement.describe(),
+        system_agreement.numbers,
+        system_agreement.describe(),
         started.elapsed().as_secs_f64()
     );
     Ok(())
@@ -499,15 +615,56 @@ fn test(root: &Path, archive: &Archive, reference: &Path, scratch: &Path) -> Res
 /// What `metrics.json`/`claims.json` record of where the files were: each run has its own.
 const FILE_LOCATIONS: [&str; 3] = ["$.run.plant_fmu", "$.run.controller_fmu", "$.run.gains"];
 
+/// What `run --system`'s metrics.json records of where the files were.
+const SYSTEM_FILE_LOCATIONS: [&str; 2] = ["$.system_file", "$.gains_file"];
+
+/// `p` as the archive's runner names it (Windows paths under Wine).
+fn runner_path(p: &Path, windows: bool) -> String {
+    if windows {
+        wine::windows_path(p)
+    } else {
+        p.display().to_string()
+    }
+}
+
+/// `fmus --system` of [`SYSTEM_FILE`] (under `folder`) into `out`.
+fn system_fmus_args(folder: &Path, out: &Path, windows: bool) -> Vec<String> {
+    let path = |p: &Path| runner_path(p, windows);
+    vec![
+        "fmus".into(),
+        "--system".into(),
+        path(&folder.join(SYSTEM_FILE)),
+        "--gains".into(),
+        path(&folder.join(SYSTEM_GAINS)),
+        "--out".into(),
+        path(out),
+    ]
+}
+
+/// `run --system` of [`SYSTEM_FILE`] (under `folder`) with [`SYSTEM_FAULTS`] into `out`.
+fn system_run_args(folder: &Path, out: &Path, windows: bool) -> Vec<String> {
+    let path = |p: &Path| runner_path(p, windows);
+    let mut args: Vec<String> = vec![
+        "run".into(),
+        "--system".into(),
+        path(&folder.join(SYSTEM_FILE)),
+        "--gains".into(),
+        path(&folder.join(SYSTEM_GAINS)),
+        "--duration".into(),
+        "10".into(),
+        "--out".into(),
+        path(out),
+    ];
+    for fault in SYSTEM_FAULTS {
+        args.push("--set".into());
+        args.push(fault.into());
+    }
+    args
+}
+
 /// `paper` through the archive's own FMUs into `out` (Windows paths under Wine).
 fn paper_args(folder: &Path, out: &Path, windows: bool) -> Vec<String> {
-    let path = |p: &Path| {
-        if windows {
-            wine::windows_path(p)
-        } else {
-            p.display().to_string()
-        }
-    };
+    let path = |p: &Path| runner_path(p, windows);
     vec![
         "paper".into(),
         "--plant-fmu".into(),

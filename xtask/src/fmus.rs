@@ -57,6 +57,26 @@ pub const FMUS: [FmuCrate; 2] = [
     },
 ];
 
+/// The library names of the generic FMU binaries of any system file (crates `lipsys-plant-fmu`
+/// and `lipsys-ftc-fmu`, in `release::SHIPPED`): `octoftc fmus --system` packages them with a
+/// system's own modelDescription.xml.
+pub const SYSTEM_BINARIES: [&str; 2] = ["lipsys_plant", "lipsys_ftc"];
+
+/// Where the stripped generic binaries go, as `octoftc` looks for them
+/// (`runner/src/system_fmus.rs`): `target/fmu/lipsys-binaries/<folder>/lipsys_<model>.<so|dll>`.
+pub fn system_binaries_dir(root: &Path) -> PathBuf {
+    target_dir(root).join("fmu").join(SYSTEM_BINARIES_FOLDER)
+}
+
+/// The folder's name, under `target/fmu/` and under a release archive's `fmu/`.
+pub const SYSTEM_BINARIES_FOLDER: &str = "lipsys-binaries";
+
+/// The folder of `platform` under [`system_binaries_dir`]: its FMI 2.0 folder, else its FMI 3.0
+/// tuple (`lipsys_fmu::package::PLATFORMS`).
+pub fn system_binaries_folder(platform: &Platform) -> &'static str {
+    platform.fmi2_folder.unwrap_or(platform.fmi3_folder)
+}
+
 /// `CARGO_TARGET_DIR`, or `<root>/target`.
 pub fn target_dir(root: &Path) -> PathBuf {
     match std::env::var_os("CARGO_TARGET_DIR") {
@@ -158,6 +178,34 @@ fn build(root: &Path, platforms: &[Platform]) -> Result<()> {
     for platform in platforms {
         release::build_shipped(root, platform)?;
     }
+    Ok(())
+}
+
+/// Strips every platform's generic system-file FMU binaries into [`system_binaries_dir`] (the
+/// names `octoftc fmus` looks for: `lipsys_plant.so`, not `liblipsys_plant.so`), each checked
+/// against the glibc floor.
+fn stage_system_binaries(root: &Path, platforms: &[Platform]) -> Result<()> {
+    for platform in platforms {
+        let dir = system_binaries_dir(root).join(system_binaries_folder(platform));
+        for library in SYSTEM_BINARIES {
+            let file = platform.library_file(library);
+            let binary = release::artefact_dir(root, platform)?.join(&file);
+            let copy = stripped_copy(&binary, &dir, &release::strip(platform)?)?;
+            check_glibc_floor(&copy, platform)?;
+            let extension = copy
+                .extension()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned();
+            let named = dir.join(format!("{library}.{extension}"));
+            std::fs::rename(&copy, &named)
+                .with_context(|| format!("renaming {} to {}", copy.display(), named.display()))?;
+        }
+    }
+    println!(
+        "wrote {} (the generic binaries of `octoftc fmus --system`)",
+        system_binaries_dir(root).display()
+    );
     Ok(())
 }
 
@@ -273,6 +321,7 @@ pub fn run(
             t3.guid
         );
     }
+    stage_system_binaries(root, platforms)?;
     let ssp = out_dir.join("octoftc.ssp");
     crate::ssp::write(&written[0], &written[1], &ssp)?;
     println!(

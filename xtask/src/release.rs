@@ -30,8 +30,15 @@ use std::process::Command;
 use crate::platform::{LINUX64, Platform};
 use crate::{cross, fmus};
 
-/// What every platform's release build holds: the FMU crates and the runner.
-pub const SHIPPED: [&str; 3] = ["fmu-plant", "fmu-controller", "octoftc"];
+/// What every platform's release build holds: the octorotor FMU crates, the generic binaries of
+/// the FMUs `octoftc fmus --system` writes for any system file, and the runner.
+pub const SHIPPED: [&str; 5] = [
+    "fmu-plant",
+    "fmu-controller",
+    "lipsys-plant-fmu",
+    "lipsys-ftc-fmu",
+    "octoftc",
+];
 
 /// cargo's workspace-wide feature unification (unstable: `-Zfeature-unification`, with
 /// `RUSTC_BOOTSTRAP=1` for Debian's cargo and cargo's channel override for the project's, as
