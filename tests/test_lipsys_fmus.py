@@ -73,7 +73,7 @@ def test_fmpy_validation_is_clean(generated, name, side, fmi):
     assert validate_fmu(str(path)) == [], path
     md = read_model_description(str(path))
     assert md.fmiVersion.startswith(f"{fmi}.")
-    assert md.coSimulation.modelIdentifier == f"lipsys_{side}"
+    assert md.coSimulation.modelIdentifier == f"{name}_{side}"
 
 
 def test_the_ssp_names_both_fmus(generated):
@@ -170,9 +170,11 @@ def test_fmpy_closed_loop_equals_octoftc_run(generated, runner, tmp_path, name, 
         return [v.name for v in md.modelVariables if v.causality == "output" and v.type in ("Real", "Float64")]
 
     sensors = [v.name for v in ftc.md.modelVariables if v.causality == "input"]
-    inputs = [v.name for v in plant.md.modelVariables if v.causality == "input"]
     plant_out = outputs(plant.md)
     ftc_out = outputs(ftc.md)
+    # The commands; a plant's other inputs (the disturbances zeta.<d>) stay at their start.
+    inputs = [v.name for v in plant.md.modelVariables if v.causality == "input" and v.name in ftc_out]
+    assert inputs, "the controller commands the plant"
     plant.start(pairs, DURATION)
     ftc.start([("controller", 0)], DURATION)
     compared = [c for c in header if c in plant_out or c in ftc_out]
