@@ -3,8 +3,10 @@
 //! (`lipsys_fmu::package`) — no compiler on the user's machine.
 //!
 //! The binaries are found in `--binaries DIR`, else `$OCTOFTC_LIPSYS_BINARIES`, else
-//! `lipsys-binaries/` beside the octoftc executable (the release archives' layout), else
-//! `target/fmu/lipsys-binaries/` (where `cargo xtask fmus` builds them), as
+//! `lipsys-binaries/` beside the octoftc executable, else `fmu/lipsys-binaries/` one or two
+//! folders up from it (the release archives' `bin/` → `fmu/`; `target/release` and
+//! `target/<triple>/release` → `target/fmu/`, where `cargo xtask fmus` stages them), else
+//! `target/fmu/lipsys-binaries/` of the working directory, as
 //! `<platform folder>/lipsys_{plant,ftc}.{so,dll}`; every platform found there is packaged.
 
 use std::path::{Path, PathBuf};
@@ -30,8 +32,10 @@ pub fn candidates(given: Option<&Path>) -> Vec<PathBuf> {
         .and_then(|e| e.parent().map(Path::to_path_buf))
     {
         out.push(exe_dir.join(BINARIES_DIR));
-        if let Some(target) = exe_dir.parent() {
-            out.push(target.join("fmu").join(BINARIES_DIR));
+        // A release archive's bin/ (→ fmu/), target/release and target/<triple>/release (→
+        // target/fmu, where `cargo xtask fmus` stages them).
+        for up in exe_dir.ancestors().skip(1).take(2) {
+            out.push(up.join("fmu").join(BINARIES_DIR));
         }
     }
     out.push(Path::new("target/fmu").join(BINARIES_DIR));

@@ -7,10 +7,11 @@
 //! - `bin/octoftc[.exe]` — the runner, the same release build the FMUs were built with
 //!   (`release::SHIPPED`), without its debug sections; `bin/synth` where it can be shipped
 //!   (x86_64-linux: OpenBLAS and its Fortran runtime linked in statically, see [`synth`]);
-//! - `fmu/` — both FMI 2.0 FMUs (every platform's binary), `octoftc.ssp`, and `fmu/fmi3/` the
-//!   FMI 3.0 FMUs: the files `cargo xtask fmus` writes;
-//! - `examples/` — the committed default gains and the coaxial airframe of docs/runner.md with
-//!   its designed gains;
+//! - `fmu/` — both FMI 2.0 FMUs (every platform's binary), `octoftc.ssp`, `fmu/fmi3/` the
+//!   FMI 3.0 FMUs, and `fmu/lipsys-binaries/` every platform's generic binaries of the FMUs
+//!   `octoftc fmus --system` writes for a system file: the files `cargo xtask fmus` writes;
+//! - `examples/` — the committed default gains, the coaxial airframe of docs/runner.md with
+//!   its designed gains, and two example system files with theirs (`examples/systems/`);
 //! - `share/DejaVuSans.ttf` and its licence — the font of the figures, which `octoftc` finds
 //!   there where the system has none (Windows, RHEL's other font path);
 //! - `README.md`, `USAGE.md` (the commands, relative to the folder), `LICENSE-MIT`,
@@ -21,7 +22,9 @@
 //! `SHA256SUMS` verified, and its `octoftc paper` run (natively, under qemu-user, under Wine)
 //! through its own FMUs; its `metrics.csv` and `claims.json` must reproduce the host's
 //! `octoftc paper` (bit for bit natively; within the qemu and Wine stages' tolerance
-//! elsewhere). Where `synth` ships, `synth design` writes a gains file and `synth verify` must
+//! elsewhere). Its `octoftc fmus --system` and `octoftc run --system` of the flexible-joint
+//! robot package and fly that platform's generic binaries; the run's `metrics.json` and
+//! `trace.csv` must reproduce the host's the same way. Where `synth` ships, `synth design` writes a gains file and `synth verify` must
 //! accept it.
 
 use anyhow::{Context, Result, bail};
@@ -270,8 +273,13 @@ fn usage(platform: &Platform, synth: bool) -> String {
          \x20   {octoftc} paper --plant-fmu fmu/octorotor_plant.fmu --controller-fmu fmu/octorotor_ftc.fmu --out paper\n\
          \x20   {octoftc} run --scenario actuator_sensor --controller proposed --plant-fmu fmu/octorotor_plant.fmu --controller-fmu fmu/octorotor_ftc.fmu --out run\n\
          \x20   {octoftc} paper --plant examples/coaxial_plant.toml --gains examples/coaxial_gains.toml --plant-fmu fmu/octorotor_plant.fmu --controller-fmu fmu/octorotor_ftc.fmu --out coaxial\n\n\
+         A Lipschitz system of your own (the format: {SYSTEM_FILE}): its plant and controller \
+         FMUs, FMI 2.0 and 3.0, every platform, and a flight of them:\n\n\
+         \x20   {octoftc} fmus --system {SYSTEM_FILE} --gains {SYSTEM_GAINS} --out flexible_joint_fmus\n\
+         \x20   {octoftc} run --system {SYSTEM_FILE} --gains {SYSTEM_GAINS} --set fa.u=0.5 --set fs.theta_m=0.1 --set fs.theta_m.freq=0.5 --out flexible_joint_run\n\n\
          `fmu/` holds the FMI 2.0 Co-Simulation FMUs (binaries for x86-64 Linux, aarch64 Linux and \
-         x86-64 Windows in each), their SSP file `octoftc.ssp`, and `fmu/fmi3/` the FMI 3.0 ones. \
+         x86-64 Windows in each), their SSP file `octoftc.ssp`, `fmu/fmi3/` the FMI 3.0 ones, and \
+         `fmu/lipsys-binaries/` the generic binaries `octoftc fmus --system` packages. \
          The figures use `share/DejaVuSans.ttf` unless the system has DejaVu Sans or OCTOFTC_FONT \
          names another .ttf file. `SHA256SUMS` lists every file's SHA-256.\n\n",
         tuple = platform.fmi3_folder,

@@ -68,6 +68,77 @@ pub fn system_binaries_dir(root: &Path) -> PathBuf {
     target_dir(root).join("fmu").join(SYSTEM_BINARIES_FOLDER)
 }
 
+/// `cargo xtask fmus --system FILE --gains FILE --out DIR`: a system file's FMUs, written by the
+/// host's `octoftc fmus` from the generic binaries just built.
+#[derive(Debug, Default)]
+pub struct SystemRequest {
+    system: Option<PathBuf>,
+    gains: Option<PathBuf>,
+    out: Option<PathBuf>,
+}
+
+impl SystemRequest {
+    pub fn set(&mut self, flag: &str, path: PathBuf) {
+        match flag {
+            "--system" => self.system = Some(path),
+            "--gains" => self.gains = Some(path),
+            _ => self.out = Some(path),
+        }
+    }
+
+    /// `None` without `--system`; else all three, the system and gains files read and matched
+    /// (lipsys's own checks, as `octoftc fmus` makes them) before anything is built.
+    pub fn checked(self) -> Result<Option<SystemFiles>> {
+        let Some(system) = self.system else {
+            if self.gains.is_some() || self.out.is_some() {
+                bail!(
+                    "--gains and --out go with --system FILE (the octorotor's FMUs go to target/fmu)"
+                );
+            }
+            return Ok(None);
+        };
+        let (Some(gains), Some(out)) = (self.gains, self.out) else {
+            bail!("--system needs --gains GAINS.toml and --out DIR");
+        };
+        let parsed = lipsys::System::from_file(&system)
+            .with_context(|| format!("system file {}", system.display()))?;
+        lipsys::gains::SystemGains::from_file(&gains)
+            .and_then(|g| g.check_system(&parsed))
+            .with_context(|| format!("gains file {}", gains.display()))?;
+        Ok(Some(SystemFiles { system, gains, out }))
+    }
+}
+
+/// A checked [`SystemRequest`].
+#[derive(Debug)]
+pub struct SystemFiles {
+    system: PathBuf,
+    gains: PathBuf,
+    out: PathBuf,
+}
+
+/// Runs the host's `octoftc fmus` on `files` with the binaries [`run`] staged.
+pub fn system_fmus(root: &Path, files: &SystemFiles) -> Result<()> {
+    let host = Platform::host().context("this host has no FMI platform")?;
+    let octoftc = release::artefact_dir(root, &host)?.join(host.executable_file("octoftc"));
+    let status = Command::new(&octoftc)
+        .arg("fmus")
+        .arg("--system")
+        .arg(&files.system)
+        .arg("--gains")
+        .arg(&files.gains)
+        .arg("--out")
+        .arg(&files.out)
+        .arg("--binaries")
+        .arg(system_binaries_dir(root))
+        .status()
+        .with_context(|| format!("cannot run {}", octoftc.display()))?;
+    if !status.success() {
+        bail!("octoftc fmus --system failed ({status})");
+    }
+    Ok(())
+}
+
 /// The folder's name, under `target/fmu/` and under a release archive's `fmu/`.
 pub const SYSTEM_BINARIES_FOLDER: &str = "lipsys-binaries";
 

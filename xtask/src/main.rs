@@ -73,7 +73,7 @@ const GAINS_TOLERANCES: [&str; 6] = [
 ];
 
 const USAGE: &str = "usage: cargo xtask <paper [--out DIR] [--plant PLANT.toml --gains GAINS.toml] | test | gains [--plant PLANT.toml] [--out GAINS.toml] \
-| fmus [--platform linux64,win64,aarch64-linux|all] [--update-model-descriptions] [--plant PLANT.toml] | wine-test | qemu-test | dist | fc-test | native --scenario S --controller C --out FILE.csv [--duration D] | cluster-test>";
+| fmus [--platform linux64,win64,aarch64-linux|all] [--update-model-descriptions] [--plant PLANT.toml] [--system SYSTEM.toml --gains GAINS.toml --out DIR] | wine-test | qemu-test | dist | fc-test | native --scenario S --controller C --out FILE.csv [--duration D] | cluster-test>";
 
 fn main() {
     if let Err(e) = run() {
@@ -166,9 +166,17 @@ fn run() -> Result<()> {
         }
         Some("fmus") => {
             let (mut update, mut platforms, mut plant) = (false, Platform::defaults()?, None);
+            let mut system = fmus::SystemRequest::default();
             let mut it = args[1..].iter();
             while let Some(flag) = it.next() {
                 match flag.as_str() {
+                    "--system" | "--gains" | "--out" => {
+                        let path = it
+                            .next()
+                            .map(|v| caller_dir.join(v))
+                            .ok_or_else(|| anyhow::anyhow!("{flag} needs a path\n{USAGE}"))?;
+                        system.set(flag, path);
+                    }
                     "--update-model-descriptions" => update = true,
                     "--platform" => {
                         let list = it.next().ok_or_else(|| {
@@ -196,7 +204,12 @@ fn run() -> Result<()> {
                     Ok((stem.into_owned(), params))
                 })
                 .transpose()?;
+            // And the system file's: a bad one, or gains made for another system, fail here.
+            let system = system.checked()?;
             let written = fmus::run(&root, &platforms, update)?;
+            if let Some(request) = &system {
+                fmus::system_fmus(&root, request)?;
+            }
             if let Some((name, params)) = &airframe {
                 let ssp = written[0].with_file_name("octoftc.ssp");
                 ssp::write_with(
