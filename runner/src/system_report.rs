@@ -302,7 +302,7 @@ impl Accumulator {
                 y_label: format!("fa.{c}"),
                 series: vec![
                     series("true".into(), 7, Style::Line, &|s| s.fa[k]),
-                    series("estimate".into(), 0, Style::Line, &|s| s.fa_hat[k]),
+                    series("estimate".into(), 0, Style::Dashed, &|s| s.fa_hat[k]),
                 ],
                 vlines: onsets.clone(),
                 legend: k == 0,
@@ -316,7 +316,7 @@ impl Accumulator {
                 y_label: format!("fs.{c}"),
                 series: vec![
                     series("true".into(), 7, Style::Line, &|s| s.fs[k]),
-                    series("estimate".into(), 3, Style::Line, &|s| s.fs_hat[k]),
+                    series("estimate".into(), 0, Style::Dashed, &|s| s.fs_hat[k]),
                 ],
                 vlines: onsets.clone(),
                 legend: estimates.is_empty(),
