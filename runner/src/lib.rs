@@ -39,6 +39,7 @@ pub mod sweep;
 pub mod system_fmus;
 pub mod system_report;
 pub mod system_run;
+pub mod system_sweep;
 
 pub use master::ClosedLoopFmus;
 pub use spec::{ControllerChoice, RunSpec, Value};

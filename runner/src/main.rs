@@ -78,8 +78,9 @@ struct PaperArgs {
 
 #[derive(Args)]
 struct SweepArgs {
-    #[arg(long)]
-    scenario: String,
+    /// The octorotor's scenario (as `run`)
+    #[arg(long, required_unless_present = "system", conflicts_with = "system")]
+    scenario: Option<String>,
     #[arg(long, default_value = "proposed")]
     controller: String,
     /// NAME=LO:HI:N (grid) or NAME=LO:HI (with --runs); repeatable. NAME: a plant FMU
@@ -96,6 +97,19 @@ struct SweepArgs {
     /// Only the runs i with i mod N = K (0 ≤ K < N); join shards with `octoftc merge`
     #[arg(long, value_name = "K/N")]
     shard: Option<octoftc::sweep::Shard>,
+    /// Sweep your own system instead of the octorotor: its generated FMUs, with --gains; the
+    /// parameters are the FMUs' own names (fa.u=0:1, fs.theta_m.freq=0.1:2:5, ftc.gamma_scale=…)
+    #[arg(long, value_name = "FILE", requires = "gains")]
+    system: Option<PathBuf>,
+    /// With --system: the folder of the generic FMU binaries (as `octoftc fmus --binaries`)
+    #[arg(long, value_name = "DIR", requires = "system")]
+    binaries: Option<PathBuf>,
+    /// With --system: the communication step (s) [default: the system's design step]
+    #[arg(long, value_name = "S", requires = "system")]
+    step: Option<f64>,
+    /// With --system: a parameter every run sets (NAME=VALUE on the FMUs' names; repeatable)
+    #[arg(long = "set", value_name = "NAME=VALUE", requires = "system")]
+    set: Vec<String>,
     #[command(flatten)]
     fmus: FmuArgs,
     #[arg(long, value_name = "DIR")]
@@ -434,7 +448,14 @@ fn print_summary(summary: &sweep::Summary, dir: &Path) {
 }
 
 fn sweep(args: SweepArgs) -> Result<()> {
-    let scenario = parse_scenario(&args.scenario)?;
+    if args.system.is_some() {
+        return sweep_system(args);
+    }
+    let scenario = parse_scenario(
+        args.scenario
+            .as_deref()
+            .expect("clap: --scenario or --system"),
+    )?;
     let controller = parse_controller(&args.controller)?;
     if let Some(jobs) = args.jobs {
         rayon::ThreadPoolBuilder::new()
@@ -509,6 +530,20 @@ fn sweep(args: SweepArgs) -> Result<()> {
 }
 
 fn merge(args: MergeArgs) -> Result<()> {
+    if args
+        .shards
+        .first()
+        .is_some_and(|d| octoftc::system_sweep::is_system_sweep(d))
+    {
+        // A system sweep's shards (checked to be one whole sweep before anything is created).
+        let out = OutputDir::create(&args.out, args.force)?;
+        let written = octoftc::system_sweep::merge(&args.shards, out.path())?;
+        let dir = out.commit()?;
+        if let Some(summary) = &written.summary {
+            print_system_summary(summary, &dir);
+        }
+        return Ok(());
+    }
     octoftc::plots::ensure_font()?;
     // The shards' records are checked before anything is created; their rows are streamed.
     let plan = sweep::MergePlan::open(&args.shards)?;
@@ -539,10 +574,152 @@ fn fmus(args: FmusArgs) -> Result<()> {
     Ok(())
 }
 
+/// What `run --system` and `sweep --system` share: the files, the FMUs and the base run.
+struct SystemArgs<'a> {
+    system: &'a std::path::Path,
+    gains: &'a std::path::Path,
+    binaries: Option<&'a std::path::Path>,
+    fmi: Option<u8>,
+    controller: Option<&'a str>,
+    duration: f64,
+    step: Option<f64>,
+    set: &'a [String],
+}
+
+/// Generates and opens the system's FMU pair and builds the run every flight starts from:
+/// the controller choice and `--set` on the FMUs' own names.
+fn open_system(
+    a: &SystemArgs,
+) -> Result<(
+    octoftc::system_run::SystemFmus,
+    octoftc::system_run::SystemRun,
+    lipsys::controller::Variant,
+)> {
+    use octoftc::system_run::{Side, SystemFmus, SystemRun};
+    let name = a.controller.unwrap_or("proposed");
+    let variant = lipsys::controller::Variant::ALL
+        .into_iter()
+        .find(|v| v.name() == name)
+        .ok_or_else(|| {
+            let known = lipsys::controller::Variant::ALL.map(|v| v.name());
+            let hint = octorotor::names::nearest(name, &known)
+                .map(|n| format!("; did you mean `{n}`?"))
+                .unwrap_or_default();
+            anyhow!(
+                "unknown controller `{name}` for a system{hint} (known: {})",
+                known.join(", ")
+            )
+        })?;
+    let fmi = match a.fmi {
+        Some(3) => FmiVersion::Fmi3,
+        _ => FmiVersion::Fmi2,
+    };
+    let fmus = SystemFmus::generate(a.system, a.gains, a.binaries, fmi)?;
+    let mut spec = SystemRun::new(a.duration, a.step.unwrap_or(fmus.system.design.step))?;
+    spec.set(
+        Side::Ftc,
+        "controller".into(),
+        octoftc::Value::Integer(variant.code()),
+    );
+    for text in a.set {
+        let (side, name, value) = fmus.resolve_set(text)?;
+        spec.set(side, name, value);
+    }
+    Ok((fmus, spec, variant))
+}
+
+/// `octoftc sweep --system FILE --gains GAINS`: a sweep over the system's generated FMUs.
+fn sweep_system(args: SweepArgs) -> Result<()> {
+    use octoftc::system_sweep::{self, SystemSweep};
+    let system = args.system.as_deref().expect("--system is given");
+    let gains = args
+        .fmus
+        .gains
+        .as_deref()
+        .expect("clap: --system requires --gains");
+    if args.fmus.plant_fmu.is_some()
+        || args.fmus.controller_fmu.is_some()
+        || args.fmus.plant.is_some()
+    {
+        anyhow::bail!(
+            "--system sweeps the system's own FMUs: --plant-fmu, --controller-fmu and --plant are the octorotor's"
+        );
+    }
+    if let Some(jobs) = args.jobs {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.max(1))
+            .build_global()
+            .context("setting up the worker threads")?;
+    }
+    let (fmus, base, variant) = open_system(&SystemArgs {
+        system,
+        gains,
+        binaries: args.binaries.as_deref(),
+        fmi: args.fmus.fmi,
+        controller: Some(&args.controller),
+        duration: args.duration,
+        step: args.step,
+        set: &args.set,
+    })?;
+    let params = args
+        .params
+        .iter()
+        .map(|p| system_sweep::parse_param(p, &fmus))
+        .collect::<Result<Vec<_>>>()?;
+    let sweep = SystemSweep {
+        base,
+        controller: variant.name().to_string(),
+        params,
+        mode: match args.runs {
+            Some(runs) => Mode::MonteCarlo {
+                runs,
+                seed: args.seed,
+            },
+            None => Mode::Grid,
+        },
+    };
+    sweep.validate()?;
+    let out = OutputDir::create(&args.out, args.force)?;
+    let start = std::time::Instant::now();
+    let written = system_sweep::execute(out.path(), &fmus, &sweep, (system, gains), args.shard)?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let dir = out.commit()?;
+    match (args.shard, &written.summary) {
+        (Some(shard), _) => println!(
+            "shard {shard}: {} of {} runs; wrote {} (join the shards with `octoftc merge`)",
+            written.rows,
+            written.record.runs,
+            dir.display()
+        ),
+        (None, Some(summary)) => print_system_summary(summary, &dir),
+        (None, None) => {}
+    }
+    println!(
+        "{} runs in {elapsed:.1} s on {} threads",
+        written.rows,
+        rayon::current_num_threads()
+    );
+    Ok(())
+}
+
+fn print_system_summary(s: &octoftc::system_sweep::SystemSummary, dir: &std::path::Path) {
+    println!(
+        "{} runs: {} completed, {} stable, {} held the setpoint; wrote {}",
+        s.runs,
+        s.completed,
+        s.stable,
+        s.setpoint_held,
+        dir.display()
+    );
+    for (column, worst) in &s.worst {
+        println!("  worst {column}: {worst:e}");
+    }
+}
+
 /// `octoftc run --system FILE --gains GAINS`: the system's generated FMUs in closed loop.
 fn run_system(args: RunArgs) -> Result<()> {
     use octoftc::system_report::{Accumulator, SystemTrace};
-    use octoftc::system_run::{Side, SystemFmus, SystemRun, fly};
+    use octoftc::system_run::fly;
     let system = args.system.as_deref().expect("--system is given");
     let gains = args
         .fmus
@@ -557,35 +734,16 @@ fn run_system(args: RunArgs) -> Result<()> {
             "--system flies the system's own FMUs: --plant-fmu, --controller-fmu and --plant are the octorotor's"
         );
     }
-    let name = args.controller.as_deref().unwrap_or("proposed");
-    let variant = lipsys::controller::Variant::ALL
-        .into_iter()
-        .find(|v| v.name() == name)
-        .ok_or_else(|| {
-            let known = lipsys::controller::Variant::ALL.map(|v| v.name());
-            let hint = octorotor::names::nearest(name, &known)
-                .map(|n| format!("; did you mean `{n}`?"))
-                .unwrap_or_default();
-            anyhow!(
-                "unknown controller `{name}` for a system{hint} (known: {})",
-                known.join(", ")
-            )
-        })?;
-    let fmi = match args.fmus.fmi {
-        Some(3) => FmiVersion::Fmi3,
-        _ => FmiVersion::Fmi2,
-    };
-    let fmus = SystemFmus::generate(system, gains, args.binaries.as_deref(), fmi)?;
-    let mut spec = SystemRun::new(args.duration, args.step.unwrap_or(fmus.system.design.step))?;
-    spec.set(
-        Side::Ftc,
-        "controller".into(),
-        octoftc::Value::Integer(variant.code()),
-    );
-    for text in &args.set {
-        let (side, name, value) = fmus.resolve_set(text)?;
-        spec.set(side, name, value);
-    }
+    let (fmus, spec, variant) = open_system(&SystemArgs {
+        system,
+        gains,
+        binaries: args.binaries.as_deref(),
+        fmi: args.fmus.fmi,
+        controller: args.controller.as_deref(),
+        duration: args.duration,
+        step: args.step,
+        set: &args.set,
+    })?;
     let out = OutputDir::create(&args.out, args.force)?;
     let mut trace = match args.trace_every {
         0 => None,
@@ -631,7 +789,7 @@ fn run_system(args: RunArgs) -> Result<()> {
         (
             system.display().to_string(),
             gains.display().to_string(),
-            fmi.name(),
+            fmus.plant.fmi_version().name(),
         ),
         parameters,
     );

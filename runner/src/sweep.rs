@@ -111,7 +111,7 @@ pub fn run_seed(k: u64, i: usize) -> u64 {
 }
 
 /// Draw `j` of a run: uniform in [0, 1) with 53 random bits.
-fn uniform(seed: u64, j: usize) -> f64 {
+pub fn uniform(seed: u64, j: usize) -> f64 {
     let bits = mix64(seed ^ (j as u64 + 1).wrapping_mul(0xD1B5_4A32_D192_ED03));
     (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
@@ -347,7 +347,7 @@ pub struct Record {
 
 /// Runs per block: a block's rows are computed in parallel, then written in run order before
 /// the next block starts, so memory holds one block's rows whatever `--runs` is.
-const BLOCK: usize = 4096;
+pub const BLOCK: usize = 4096;
 
 /// What a sweep, a shard or a merge wrote.
 pub struct Written {
@@ -358,7 +358,7 @@ pub struct Written {
 }
 
 /// The runs of a shard (all of them without one): `first`, `first + step`, … below `total`.
-fn shard_runs(total: usize, shard: Option<Shard>) -> (usize, usize, usize) {
+pub fn shard_runs(total: usize, shard: Option<Shard>) -> (usize, usize, usize) {
     let (first, step) = shard.map_or((0, 1), |s| (s.k, s.n));
     let count = if first >= total {
         0
@@ -473,13 +473,13 @@ fn finish_outputs(
 }
 
 /// `runs.csv` being written, row by row.
-struct RowsFile {
+pub struct RowsFile {
     out: BufWriter<File>,
     path: PathBuf,
 }
 
 impl RowsFile {
-    fn create(dir: &Path, header: &str) -> Result<Self> {
+    pub fn create(dir: &Path, header: &str) -> Result<Self> {
         let path = dir.join("runs.csv");
         let file = File::create(&path).with_context(|| format!("writing {}", path.display()))?;
         let mut rows = RowsFile {
@@ -490,14 +490,14 @@ impl RowsFile {
         Ok(rows)
     }
 
-    fn write(&mut self, line: &str) -> Result<()> {
+    pub fn write(&mut self, line: &str) -> Result<()> {
         self.out
             .write_all(line.as_bytes())
             .and_then(|()| self.out.write_all(b"\n"))
             .with_context(|| format!("writing {}", self.path.display()))
     }
 
-    fn finish(mut self) -> Result<()> {
+    pub fn finish(mut self) -> Result<()> {
         self.out
             .flush()
             .with_context(|| format!("writing {}", self.path.display()))
@@ -530,50 +530,16 @@ impl MergePlan {
             .iter()
             .map(|d| read_record(d))
             .collect::<Result<Vec<_>>>()?;
-        let first = &records[0];
-        let unsharded = |r: &Record| Record {
-            shard: None,
-            ..r.clone()
-        };
-        let n = first.shard.map_or(1, |s| s.n);
-        let mut shards: Vec<Option<PathBuf>> = vec![None; n];
-        for (dir, record) in dirs.iter().zip(&records) {
-            if unsharded(record) != unsharded(first) {
-                bail!(
-                    "{} is not a shard of the same sweep as {} (their sweep.json differ beyond the shard)",
-                    dir.display(),
-                    dirs[0].display()
-                );
-            }
-            let k = match record.shard {
-                Some(s) => {
-                    if first.shard.map(|f| f.n) != Some(s.n) {
-                        bail!("{}: shard {s} of a different split", dir.display());
-                    }
-                    if shards[s.k].is_some() {
-                        bail!("shard {s} is given twice ({})", dir.display());
-                    }
-                    s.k
-                }
-                None if dirs.len() > 1 => bail!(
-                    "{} is a whole sweep, not a shard; merge joins shards",
-                    dir.display()
-                ),
-                None => 0,
-            };
-            shards[k] = Some(dir.clone());
-        }
-        let missing: Vec<String> = (0..n)
-            .filter(|&k| shards[k].is_none())
-            .map(|k| format!("{k}/{n}"))
-            .collect();
-        if !missing.is_empty() {
-            bail!("missing shards: {}", missing.join(", "));
-        }
-        Ok(MergePlan {
-            record: unsharded(first),
-            shards: shards.into_iter().flatten().collect(),
-        })
+        let (record, shards) = shard_order(
+            dirs,
+            &records,
+            |r| r.shard,
+            |r| Record {
+                shard: None,
+                ..r.clone()
+            },
+        )?;
+        Ok(MergePlan { record, shards })
     }
 
     /// Streams the shards' rows into `dir/runs.csv` in run order — run i is the next row of
@@ -582,72 +548,139 @@ impl MergePlan {
     /// then writes `sweep.json` and the summary.
     pub fn write(self, dir: &Path) -> Result<Written> {
         let MergePlan { record, shards } = self;
-        let n = shards.len();
-        raise_open_file_limit(n + 64);
-        // 64 MB of read buffers in all, 4–64 kB per shard.
-        let buffer = ((64 << 20) / n).clamp(4 << 10, 64 << 10);
-        let mut readers = shards
-            .iter()
-            .map(|d| {
-                let path = d.join("runs.csv");
-                let file =
-                    File::open(&path).with_context(|| format!("reading {}", path.display()))?;
-                Ok((BufReader::with_capacity(buffer, file), d))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let mut line = String::new();
-        let mut header_ok = Vec::with_capacity(n);
-        for (reader, d) in &mut readers {
-            header_ok.push(next_line(reader, d, &mut line)? && line == record.header);
-        }
-        if let Some(k) = header_ok.iter().position(|ok| !ok) {
-            bail!(
-                "{}/runs.csv does not start with the header its sweep.json records",
-                shards[k].display()
-            );
-        }
-        let mut csv = RowsFile::create(dir, &record.header)?;
         let mut summary = SummaryBuilder::new(&record, dir)?;
-        for i in 0..record.runs {
-            if i % BLOCK == 0 {
-                crate::interrupt::check()?;
-            }
-            let (reader, d) = &mut readers[i % n];
-            let shard = format!("{}/{n}", i % n);
-            if !next_line(reader, d, &mut line)? {
-                bail!(
-                    "{}/runs.csv (shard {shard}) ends before run {i}: the shards hold fewer than the sweep's {} runs",
-                    d.display(),
-                    record.runs
-                );
-            }
-            let run: usize = line
-                .split(',')
-                .next()
-                .and_then(|r| r.parse().ok())
-                .ok_or_else(|| anyhow!("{}/runs.csv: a row without a run index", d.display()))?;
-            if run != i {
-                bail!(
-                    "{}/runs.csv: run {run} where shard {shard} holds run {i} next (a shard holds the runs i with i mod N = K, once each, in order)",
-                    d.display()
-                );
-            }
-            csv.write(&line)?;
-            summary.add_line(&line)?;
-        }
-        for (reader, d) in &mut readers {
-            if next_line(reader, d, &mut line)? {
-                bail!(
-                    "{}/runs.csv: rows beyond the sweep's {} runs (`{line}`)",
-                    d.display(),
-                    record.runs
-                );
-            }
-        }
-        csv.finish()?;
+        merge_rows(&shards, &record.header, record.runs, dir, &mut |line| {
+            summary.add_line(line)
+        })?;
         let rows = record.runs;
         finish_outputs(dir, record, rows, Some(summary))
     }
+}
+
+/// Streams the shards' rows (directories by shard index K) into `dir/runs.csv` in run order —
+/// run i is the next row of shard i mod N, so each shard is read once, front to back, and
+/// nothing is held but one line and a small read buffer per shard — checking every run is
+/// there exactly once and every shard starts with `header`; `each` sees every row. Shared by
+/// the octorotor's and a system's sweeps.
+pub fn merge_rows(
+    shards: &[PathBuf],
+    header: &str,
+    runs: usize,
+    dir: &Path,
+    each: &mut dyn FnMut(&str) -> Result<()>,
+) -> Result<()> {
+    let n = shards.len();
+    raise_open_file_limit(n + 64);
+    // 64 MB of read buffers in all, 4–64 kB per shard.
+    let buffer = ((64 << 20) / n).clamp(4 << 10, 64 << 10);
+    let mut readers = shards
+        .iter()
+        .map(|d| {
+            let path = d.join("runs.csv");
+            let file = File::open(&path).with_context(|| format!("reading {}", path.display()))?;
+            Ok((BufReader::with_capacity(buffer, file), d))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut line = String::new();
+    let mut header_ok = Vec::with_capacity(n);
+    for (reader, d) in &mut readers {
+        header_ok.push(next_line(reader, d, &mut line)? && line == header);
+    }
+    if let Some(k) = header_ok.iter().position(|ok| !ok) {
+        bail!(
+            "{}/runs.csv does not start with the header its sweep.json records",
+            shards[k].display()
+        );
+    }
+    let mut csv = RowsFile::create(dir, header)?;
+    for i in 0..runs {
+        if i % BLOCK == 0 {
+            crate::interrupt::check()?;
+        }
+        let (reader, d) = &mut readers[i % n];
+        let shard = format!("{}/{n}", i % n);
+        if !next_line(reader, d, &mut line)? {
+            bail!(
+                "{}/runs.csv (shard {shard}) ends before run {i}: the shards hold fewer than the sweep's {} runs",
+                d.display(),
+                runs
+            );
+        }
+        let run: usize = line
+            .split(',')
+            .next()
+            .and_then(|r| r.parse().ok())
+            .ok_or_else(|| anyhow!("{}/runs.csv: a row without a run index", d.display()))?;
+        if run != i {
+            bail!(
+                "{}/runs.csv: run {run} where shard {shard} holds run {i} next (a shard holds the runs i with i mod N = K, once each, in order)",
+                d.display()
+            );
+        }
+        csv.write(&line)?;
+        each(&line)?;
+    }
+    for (reader, d) in &mut readers {
+        if next_line(reader, d, &mut line)? {
+            bail!(
+                "{}/runs.csv: rows beyond the sweep's {} runs (`{line}`)",
+                d.display(),
+                runs
+            );
+        }
+    }
+    csv.finish()
+}
+
+/// Checks that `dirs` (with their `records`) are the shards of one sweep, each once, none
+/// missing — records equal once unsharded — and returns the unsharded record and the
+/// directories by shard index K. Shared by the octorotor's and a system's sweeps.
+pub fn shard_order<R: Clone + PartialEq>(
+    dirs: &[PathBuf],
+    records: &[R],
+    shard_of: impl Fn(&R) -> Option<Shard>,
+    unsharded: impl Fn(&R) -> R,
+) -> Result<(R, Vec<PathBuf>)> {
+    if dirs.is_empty() {
+        bail!("merge needs the shards' output directories");
+    }
+    let first = &records[0];
+    let n = shard_of(first).map_or(1, |s| s.n);
+    let mut shards: Vec<Option<PathBuf>> = vec![None; n];
+    for (dir, record) in dirs.iter().zip(records) {
+        if unsharded(record) != unsharded(first) {
+            bail!(
+                "{} is not a shard of the same sweep as {} (their sweep.json differ beyond the shard)",
+                dir.display(),
+                dirs[0].display()
+            );
+        }
+        let k = match shard_of(record) {
+            Some(s) => {
+                if shard_of(first).map(|f| f.n) != Some(s.n) {
+                    bail!("{}: shard {s} of a different split", dir.display());
+                }
+                if shards[s.k].is_some() {
+                    bail!("shard {s} is given twice ({})", dir.display());
+                }
+                s.k
+            }
+            None if dirs.len() > 1 => bail!(
+                "{} is a whole sweep, not a shard; merge joins shards",
+                dir.display()
+            ),
+            None => 0,
+        };
+        shards[k] = Some(dir.clone());
+    }
+    let missing: Vec<String> = (0..n)
+        .filter(|&k| shards[k].is_none())
+        .map(|k| format!("{k}/{n}"))
+        .collect();
+    if !missing.is_empty() {
+        bail!("missing shards: {}", missing.join(", "));
+    }
+    Ok((unsharded(first), shards.into_iter().flatten().collect()))
 }
 
 /// The next line of a shard's `runs.csv` into `line`, without its line end (as `str::lines`);

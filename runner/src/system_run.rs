@@ -10,7 +10,7 @@
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi_import::{Reader, Slave, Value, Writer};
+use fmi_import::{Reader, Slave, Value, VarInfo, Writer};
 use lipsys::System;
 use lipsys::plant::FaultSignal;
 use tempfile::TempDir;
@@ -98,6 +98,25 @@ impl SystemFmus {
             .split_once('=')
             .map(|(n, v)| (n.trim(), v.trim()))
             .ok_or_else(|| anyhow!("--set `{text}`: expected NAME=VALUE"))?;
+        let (side, bare, info) = self.resolve_name(name, &format!("--set `{text}`"))?;
+        let value =
+            match info.var_type {
+                fmi_import::description::VarType::Integer => value
+                    .parse::<i32>()
+                    .map(Value::Integer)
+                    .map_err(|_| anyhow!("--set `{text}`: `{value}` is not an integer"))?,
+                _ => match value.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Value::Real(v),
+                    _ => bail!("--set `{text}`: `{value}` is not a finite number"),
+                },
+            };
+        Ok((side, bare, value))
+    }
+
+    /// A parameter of the two FMUs by name (`plant.` or `ftc.` in front where it is on both
+    /// sides): its FMU, bare name and variable; else an error starting with `what` that names
+    /// the nearest parameter.
+    pub fn resolve_name(&self, name: &str, what: &str) -> Result<(Side, String, VarInfo)> {
         let (only, bare) = match name.split_once('.') {
             Some(("plant", rest)) => (Some(Side::Plant), rest),
             Some(("ftc", rest)) => (Some(Side::Ftc), rest),
@@ -113,7 +132,7 @@ impl SystemFmus {
                 .map(|n| format!("; did you mean `{n}`?"))
                 .unwrap_or_default();
             bail!(
-                "--set `{text}`: `{bare}` is not a parameter of the {} FMUs{hint} (known: {})",
+                "{what}: `{bare}` is not a parameter of the {} FMUs{hint} (known: {})",
                 self.system.name,
                 names.join(", ")
             );
@@ -122,24 +141,12 @@ impl SystemFmus {
             Side::Plant => &self.plant,
             Side::Ftc => &self.ftc,
         };
-        let info = fmu.variable(bare)?;
-        let value =
-            match info.var_type {
-                fmi_import::description::VarType::Integer => value
-                    .parse::<i32>()
-                    .map(Value::Integer)
-                    .map_err(|_| anyhow!("--set `{text}`: `{value}` is not an integer"))?,
-                _ => match value.parse::<f64>() {
-                    Ok(v) if v.is_finite() => Value::Real(v),
-                    _ => bail!("--set `{text}`: `{value}` is not a finite number"),
-                },
-            };
-        Ok((*side, bare.to_string(), value))
+        Ok((*side, bare.to_string(), fmu.variable(bare)?))
     }
 }
 
 /// Which FMU a parameter belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Side {
     Plant,
     Ftc,

@@ -18,6 +18,7 @@ use lipsys::plant::{FaultSignal, Plant, PlantConfig};
 use lipsys_fmu::package::{PLATFORMS, PlatformBinaries, write_fmus};
 use octoftc::fmus::FmiVersion;
 use octoftc::system_run::{Side, SystemFmus, SystemRun, fly};
+use octoftc::system_sweep::{self, SystemSweep};
 
 const H: f64 = 1e-3;
 const DURATION: f64 = 8.0;
@@ -345,4 +346,121 @@ fn bad_input_is_refused_with_its_name_and_nothing_is_written() {
     };
     assert!(err.contains("not an equilibrium"), "{err}");
     assert!(err.contains("r.<state>"), "{err}");
+}
+
+/// A system sweep of `mode` over fa.u and fs.theta_m.freq of the flexible joint.
+fn flexible_joint_sweep(fmus: &SystemFmus, mode: octoftc::sweep::Mode) -> SystemSweep {
+    let mut base = SystemRun::new(4.0, H).unwrap();
+    base.set(Side::Ftc, "controller".into(), Value::Integer(0));
+    for (name, v) in [
+        ("fa.u.t0", 1.0),
+        ("fs.theta_m", 0.1),
+        ("fs.theta_m.t0", 1.0),
+    ] {
+        base.set(Side::Plant, name.into(), Value::Real(v));
+    }
+    let grid = matches!(mode, octoftc::sweep::Mode::Grid);
+    let params = [
+        if grid { "fa.u=0:1:3" } else { "fa.u=0:1" },
+        if grid {
+            "fs.theta_m.freq=0:1:2"
+        } else {
+            "fs.theta_m.freq=0:1"
+        },
+    ]
+    .iter()
+    .map(|p| system_sweep::parse_param(p, fmus).unwrap())
+    .collect();
+    SystemSweep {
+        base,
+        controller: "proposed".into(),
+        params,
+        mode,
+    }
+}
+
+#[test]
+fn a_system_sweeps_shards_merge_into_the_unsharded_sweep_byte_for_byte() {
+    use octoftc::sweep::{Mode, Shard};
+    let fmus = generate("flexible_joint", FmiVersion::Fmi2);
+    let files = (system_file("flexible_joint"), gains_file("flexible_joint"));
+    let files = (files.0.as_path(), files.1.as_path());
+    for mode in [Mode::Grid, Mode::MonteCarlo { runs: 5, seed: 3 }] {
+        let sweep = flexible_joint_sweep(&fmus, mode);
+        sweep.validate().unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let whole = dir.path().join("whole");
+        std::fs::create_dir(&whole).unwrap();
+        let written = system_sweep::execute(&whole, &fmus, &sweep, files, None).unwrap();
+        let summary = written.summary.expect("a whole sweep has a summary");
+        assert_eq!(summary.runs, sweep.total_runs());
+        assert_eq!(
+            summary.stable, summary.runs,
+            "every run of the sweep is stable"
+        );
+        let mut shards = Vec::new();
+        for k in [2, 0, 1] {
+            let d = dir.path().join(format!("shard-{k}"));
+            std::fs::create_dir(&d).unwrap();
+            system_sweep::execute(&d, &fmus, &sweep, files, Some(Shard { k, n: 3 })).unwrap();
+            shards.push(d);
+        }
+        let merged = dir.path().join("merged");
+        std::fs::create_dir(&merged).unwrap();
+        system_sweep::merge(&shards, &merged).unwrap();
+        let read = |d: &Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+        assert_eq!(
+            read(&whole, "runs.csv"),
+            read(&merged, "runs.csv"),
+            "{mode:?}"
+        );
+        assert_eq!(read(&whole, "summary.json"), read(&merged, "summary.json"));
+        let rows = read(&whole, "runs.csv");
+        assert_eq!(rows.lines().count(), sweep.total_runs() + 1);
+        // The swept values reach the plant: the run without an actuator fault estimates ~0,
+        // the one with fa.u = 1 has a tracking error after the fault where fa.u = 0 has none.
+        if mode == Mode::Grid {
+            let lines: Vec<Vec<&str>> = rows
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').collect())
+                .collect();
+            assert_eq!(lines[0][1], "0.0");
+            assert_eq!(lines[4][1], "1.0");
+            let header: Vec<&str> = rows.lines().next().unwrap().split(',').collect();
+            let col = header
+                .iter()
+                .position(|c| *c == "rms_after.omega_m")
+                .unwrap();
+            let value = |r: usize| lines[r][col].parse::<f64>().unwrap();
+            assert!(
+                value(4) > 1e3 * value(0),
+                "{} against {}",
+                value(4),
+                value(0)
+            );
+        }
+        // A shard missing, or given twice, is refused before anything is written.
+        let again = dir.path().join("again");
+        std::fs::create_dir(&again).unwrap();
+        let err = system_sweep::merge(&shards[..2], &again).unwrap_err();
+        assert!(
+            format!("{err:#}").contains("missing shards: 1/3"),
+            "{err:#}"
+        );
+        let err = system_sweep::merge(&[shards[0].clone(), shards[0].clone()], &again).unwrap_err();
+        assert!(format!("{err:#}").contains("given twice"), "{err:#}");
+        assert!(!again.join("runs.csv").exists());
+    }
+}
+
+#[test]
+fn a_system_sweep_refuses_unknown_reserved_and_out_of_range_parameters() {
+    let fmus = generate("robot_arm", FmiVersion::Fmi2);
+    let err = |spec: &str| format!("{:#}", system_sweep::parse_param(spec, &fmus).unwrap_err());
+    assert!(err("fa.torq=0:1").contains("did you mean `fa.torque`"));
+    assert!(err("controller=0:2:3").contains("chosen by the sweep"));
+    assert!(err("fa.torque=1:0").contains("LO 1 is above HI 0"));
+    assert!(err("fa.torque=0:x").contains("HI `x` is not a finite number"));
+    assert!(err("noise.theta=-1:1").contains("outside"));
 }
