@@ -157,3 +157,146 @@ pub fn ftc(info: &InstantiationInfo) -> Result<Arc<FtcDefinition>, ModelError> {
     let dir = resource_dir(info)?;
     ftc_from_texts(&read(dir, SYSTEM_FILE)?, &read(dir, GAINS_FILE)?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn example(file: &str) -> String {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../examples/systems")
+            .join(file);
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    }
+
+    /// (name, value reference) of every variable.
+    fn table(interface: &Interface) -> Vec<(&'static str, u32)> {
+        interface
+            .variables()
+            .iter()
+            .map(|v| (v.name, v.vr))
+            .collect()
+    }
+
+    #[test]
+    fn the_plant_table_is_named_after_the_system_in_groups_of_its_stride() {
+        let def = plant_from_text(&example("flexible_joint.toml")).unwrap();
+        assert_eq!(def.stride, 100);
+        let t = table(def.interface);
+        for (name, vr) in [
+            ("u", 100),
+            ("omega_m", 300),
+            ("theta_l", 301),
+            ("theta_m", 302),
+            ("x.theta_m", 400),
+            ("x.omega_l", 403),
+            ("x0.theta_l", 502),
+            ("fa.u", 600),
+            ("fa.u.t0", 700),
+            ("fs.theta_m", 800),
+            ("fs.theta_m.t0", 900),
+            ("fs.theta_m.freq", 1000),
+            ("noise.theta_m", 1102),
+            ("noise_seed", 1200),
+            ("system_hash", 1201),
+        ] {
+            assert!(t.contains(&(name, vr)), "{name} = {vr} in {t:?}");
+        }
+        // Nothing but time, the groups above and the disturbances (none here).
+        assert_eq!(t.len(), 1 + 1 + 3 + 4 + 4 + 2 + 3 + 3 + 2);
+    }
+
+    #[test]
+    fn the_controller_table_has_the_commands_estimates_setpoints_and_tunables() {
+        let system = example("flexible_joint.toml");
+        let gains = example("gains/flexible_joint.toml");
+        let def = ftc_from_texts(&system, &gains).unwrap();
+        let t = table(def.interface);
+        for (name, vr) in [
+            ("omega_m", 100),
+            ("theta_m", 102),
+            ("u", 200),
+            ("fa_hat.u", 300),
+            ("fs_hat.theta_m", 400),
+            ("xhat.omega_l", 503),
+            ("r.theta_l", 602),
+            ("u_ff.u", 700),
+            ("controller", 800),
+            ("gamma_scale", 801),
+            ("sigma_scale", 802),
+            ("rho_bar", 803),
+            ("system_hash", 804),
+            ("gains_hash", 805),
+        ] {
+            assert!(t.contains(&(name, vr)), "{name} = {vr} in {t:?}");
+        }
+        assert_eq!(def.gains_hash, sha256_text(&gains));
+    }
+
+    #[test]
+    fn the_guid_follows_the_system_and_the_gains_and_a_text_is_parsed_once() {
+        let fj = example("flexible_joint.toml");
+        let arm = example("robot_arm.toml");
+        let a = plant_from_text(&fj).unwrap();
+        let again = plant_from_text(&fj).unwrap();
+        assert!(
+            Arc::ptr_eq(&a, &again),
+            "the cache keeps one definition per text"
+        );
+        let other = plant_from_text(&arm).unwrap();
+        assert_ne!(a.interface.guid(), other.interface.guid());
+        // A change that keeps every name (a coefficient of A) is another system: another GUID.
+        let edited = fj.replacen("-48.6, -1.25", "-48.6, -1.5", 1);
+        assert_ne!(edited, fj);
+        assert_ne!(
+            plant_from_text(&edited).unwrap().interface.guid(),
+            a.interface.guid()
+        );
+        // The controller's GUID follows its gains file too.
+        let gains = example("gains/flexible_joint.toml");
+        let c = ftc_from_texts(&fj, &gains).unwrap();
+        let c2 = ftc_from_texts(&fj, &format!("{gains}\n# a comment\n")).unwrap();
+        assert_ne!(c.interface.guid(), c2.interface.guid());
+    }
+
+    #[test]
+    fn gains_of_another_system_and_a_bad_system_file_are_refused_by_name() {
+        let fj = example("flexible_joint.toml");
+        let err = ftc_from_texts(&fj, &example("gains/robot_arm.toml"))
+            .err()
+            .expect("another system's gains");
+        assert!(
+            err.to_string().contains("robot_arm"),
+            "names the gains' system: {err}"
+        );
+        let bad = fj.replace("states = [", "statez = [");
+        let err = plant_from_text(&bad).err().expect("a bad system file");
+        assert!(err.to_string().contains("states"), "{err}");
+    }
+
+    #[test]
+    fn a_larger_system_gets_a_longer_stride() {
+        let n = 120;
+        let names: Vec<String> = (0..n).map(|i| format!("\"x{i}\"")).collect();
+        let zeros = format!("[{}]", vec!["0"; n].join(", "));
+        let a = format!("[{}]", vec![zeros.as_str(); n].join(", "));
+        let mut b_rows = vec!["[0]".to_string(); n];
+        b_rows[n - 1] = "[1]".into();
+        let f = format!("[{}]", vec!["\"0\""; n].join(", "));
+        let mut c_row = vec!["0"; n];
+        c_row[0] = "1";
+        let text = format!(
+            "name = \"big\"\nstates = [{}]\ninputs = [\"u\"]\nA = {a}\nB = [{}]\nf = {f}\n\n[sensors]\nclean = {{ names = [\"y\"], C = [[{}]] }}\n\n[faults]\nactuator = \"B\"\n",
+            names.join(", "),
+            b_rows.join(", "),
+            c_row.join(", ")
+        );
+        let sys = System::from_toml_str(&text).expect("a 120-state system file");
+        assert_eq!(layout::stride(&sys), 1000);
+        let def = plant_from_text(&text).expect("its plant table");
+        assert_eq!(def.stride, 1000);
+        let t = table(def.interface);
+        assert!(t.contains(&("x.x119", 4 * 1000 + 119)));
+        assert!(t.contains(&("x0.x0", 5 * 1000)));
+    }
+}
