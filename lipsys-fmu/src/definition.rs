@@ -263,14 +263,13 @@ mod tests {
     fn gains_of_another_system_and_a_bad_system_file_are_refused_by_name() {
         let fj = example("flexible_joint.toml");
         let err = ftc_from_texts(&fj, &example("gains/robot_arm.toml"))
-            .err()
-            .expect("another system's gains");
+            .expect_err("another system's gains");
         assert!(
             err.to_string().contains("robot_arm"),
             "names the gains' system: {err}"
         );
         let bad = fj.replace("states = [", "statez = [");
-        let err = plant_from_text(&bad).err().expect("a bad system file");
+        let err = plant_from_text(&bad).expect_err("a bad system file");
         assert!(err.to_string().contains("states"), "{err}");
     }
 
