@@ -523,6 +523,7 @@ fn test(root: &Path, archive: &Archive, references: &References, scratch: &Path)
             0.0
         }
         p if p == AARCH64_LINUX => {
+            setup::ensure_debian_packages(crate::cross::QEMU_PACKAGES)?;
             run_checked(
                 Command::new(qemu::QEMU)
                     .args(["-L", qemu::SYSROOT])
