@@ -2,6 +2,12 @@
 //! the binary with `fmi2rs_get_text`, parsed with our importer's parser), its GUID, and the
 //! value references grouped by type; and its FMI 3.0 face: the function table of
 //! `fmi_abi::fmi3` resolved from the same binary, and the FMI 3.0 variables.
+//!
+//! The generic binaries of a system file ([`Loaded::load_system`]) carry no interface:
+//! `fmi2rs_get_text` answers an empty text for every kind, as the table is built at
+//! instantiation from `resources/system.toml`. Their XML is the one `octoftc fmus` writes into
+//! the archive: `lipsys_fmu::layout`'s table of the system (and gains) through
+//! `fmi2::xml::model_description`, the call `lipsys_fmu::package` makes.
 
 use crate::abi::Api;
 use crate::binaries::{self, Which};
@@ -167,6 +173,9 @@ impl<'a> Abi<'a> {
 /// A loaded FMU binary.
 pub struct Loaded {
     pub which: Which,
+    /// The model identifier of the modelDescription.xml (`octorotor_plant`,
+    /// `flexible_joint_ftc`, …).
+    pub identifier: String,
     pub api: Api,
     /// The FMI 3.0 functions of the same binary.
     pub api3: fmi_abi::fmi3::Functions,
@@ -212,13 +221,84 @@ impl Loaded {
     pub fn load(which: Which) -> Result<Loaded, String> {
         let path = binaries::binary(which)?;
         let api = Api::load(&path)?;
+        let xml = api.text(fmi2::ffi::text_kind::MODEL_DESCRIPTION)?;
+        Self::with_xml(which, &path, api, &xml)
+    }
+
+    /// Load `which` of the generated pair of `files.system` (with `files.gains`): the generic
+    /// binary of [`binaries::binary_of`] and the modelDescription.xml `octoftc fmus` writes for
+    /// that system. Checked on the way: the binary itself has no XML (`fmi2rs_get_text` is
+    /// empty), the FMI 2.0 GUID is the interface's, and the FMI 3.0 XML of the same table has
+    /// it as its instantiation token and the FMI 3.0 variables of [`group_fmi3`].
+    pub fn load_system(which: Which, files: &binaries::SystemFiles) -> Result<Loaded, String> {
+        let path = binaries::binary_of(binaries::Fmus::System, which)?;
+        let api = Api::load(&path)?;
+        let read = |p: &std::path::Path| {
+            std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))
+        };
+        let system = read(&files.system)?;
+        let interface = match which {
+            Which::Plant => lipsys_fmu::definition::plant_from_text(&system)
+                .map(|d| d.interface)
+                .map_err(|e| format!("{}: {}", files.system.display(), e.message))?,
+            Which::Ftc => lipsys_fmu::definition::ftc_from_texts(&system, &read(&files.gains)?)
+                .map(|d| d.interface)
+                .map_err(|e| format!("{}: {}", files.gains.display(), e.message))?,
+        };
+        if let Ok(text) = api.text(fmi2::ffi::text_kind::MODEL_DESCRIPTION)
+            && !text.is_empty()
+        {
+            return Err(format!(
+                "{}: a generic binary answers a modelDescription.xml of its own",
+                path.display()
+            ));
+        }
+        let xml = fmi2::xml::model_description(interface.info(), interface.variables())
+            .map_err(|e| format!("the FMI 2.0 XML of {}: {e}", files.system.display()))?;
+        let loaded = Self::with_xml(which, &path, api, &xml)?;
+        if loaded.guid != interface.guid() {
+            return Err(format!(
+                "the XML's GUID {} is not the interface's {}",
+                loaded.guid,
+                interface.guid()
+            ));
+        }
+        let xml3 = fmi3::xml::model_description(interface.info(), interface.variables())
+            .map_err(|e| format!("the FMI 3.0 XML of {}: {e}", files.system.display()))?;
+        if !xml3.contains(&format!("instantiationToken=\"{}\"", loaded.guid)) {
+            return Err("the FMI 3.0 XML has another instantiation token".into());
+        }
+        let variables = xml3.split("<ModelStructure").next().unwrap_or_default();
+        let refs3: Vec<u32> = variables
+            .split("valueReference=\"")
+            .skip(1)
+            .filter_map(|t| t.split('"').next()?.parse().ok())
+            .collect();
+        let mut ours: Vec<u32> = loaded.vars3.iter().map(|v| v.vr).collect();
+        let mut theirs = refs3.clone();
+        ours.sort_unstable();
+        theirs.sort_unstable();
+        if ours != theirs {
+            return Err(format!(
+                "the FMI 3.0 XML's value references {theirs:?} are not the FMI 3.0 variables {ours:?}"
+            ));
+        }
+        Ok(loaded)
+    }
+
+    /// A loaded binary and the FMI 2.0 modelDescription.xml a master has of it.
+    fn with_xml(
+        which: Which,
+        path: &std::path::Path,
+        api: Api,
+        xml: &str,
+    ) -> Result<Loaded, String> {
         // SAFETY: as in `Api::load`; the symbols have the FMI 3.0 signatures of the table.
-        let lib3 = unsafe { libloading::Library::new(&path) }
+        let lib3 = unsafe { libloading::Library::new(path) }
             .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
         let api3 = unsafe { fmi_abi::fmi3::Functions::resolve(&lib3) }
             .map_err(|e| format!("{}: {e}", path.display()))?;
-        let xml = api.text(fmi2::ffi::text_kind::MODEL_DESCRIPTION)?;
-        let md = ModelDescription::parse(&xml).map_err(|e| e.to_string())?;
+        let md = ModelDescription::parse(xml).map_err(|e| e.to_string())?;
         let guid = md.guid.clone();
         let guid16 = guid_bytes(&guid)?;
         let vars: Vec<Var> = md
@@ -266,6 +346,7 @@ impl Loaded {
         let vars3 = group_fmi3(&vars);
         Ok(Loaded {
             which,
+            identifier: md.co_simulation.model_identifier.clone(),
             reals: of(VarType::Real),
             integers: of(VarType::Integer),
             booleans: of(VarType::Boolean),
@@ -330,7 +411,7 @@ impl Loaded {
         self.vars
             .iter()
             .find(|v| v.name == name)
-            .unwrap_or_else(|| panic!("{} has no variable {name}", self.which.model_identifier()))
+            .unwrap_or_else(|| panic!("{} has no variable {name}", self.identifier))
             .vr
     }
 }

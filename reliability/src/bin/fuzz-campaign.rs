@@ -12,9 +12,15 @@
 //!
 //! `--std` picks the ABI the programs drive: `fmi2` (the default), `fmi3`, or `both` (every
 //! generated program run through each, with figures per standard).
+//!
+//! `--fmus` picks the pair of binaries: `octorotor` (the default: the octorotor plant and
+//! controller) or `system`, the generated FMUs of a system file (the generic binaries
+//! `liblipsys_plant.so` / `liblipsys_ftc.so` with the resources `octoftc fmus` packs for
+//! `--system` and `--gains`, default the flexible-joint robot of examples/systems/).
 
 use clap::{Parser, ValueEnum};
 use octorotor::splitmix::SplitMix64;
+use reliability::binaries::Fmus;
 use reliability::fuzz::{self, Options, Stats, Std};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
@@ -49,6 +55,31 @@ struct Args {
     /// The C ABI the programs drive (both FMU binaries export both).
     #[arg(long, value_enum, default_value_t = Which::Fmi2)]
     std: Which,
+    /// The pair of FMU binaries: the octorotor FMUs, or the generated FMUs of a system file.
+    #[arg(long, value_enum, default_value_t = Pair::Octorotor)]
+    fmus: Pair,
+    /// With `--fmus system`: the system file (default examples/systems/flexible_joint.toml).
+    #[arg(long, value_name = "FILE", requires = "gains")]
+    system: Option<PathBuf>,
+    /// With `--fmus system`: the gains file of `--system`.
+    #[arg(long, value_name = "FILE", requires = "system")]
+    gains: Option<PathBuf>,
+}
+
+/// `--fmus`.
+#[derive(Copy, Clone, PartialEq, Eq, ValueEnum)]
+enum Pair {
+    Octorotor,
+    System,
+}
+
+impl Pair {
+    fn fmus(self) -> Fmus {
+        match self {
+            Pair::Octorotor => Fmus::Octorotor,
+            Pair::System => Fmus::System,
+        }
+    }
 }
 
 /// `--std`.
@@ -69,13 +100,18 @@ impl Which {
     }
 }
 
-/// The tag of a reproducer's file name and of the figures lines (none for FMI 2.0, whose
-/// lines and files keep the names they had before FMI 3.0).
-fn tag(std: Std) -> &'static str {
-    match std {
+/// The tag of a reproducer's file name (none for the octorotor FMUs through FMI 2.0, whose
+/// files keep the names they had before FMI 3.0 and the generated pair).
+fn tag(fmus: Fmus, std: Std) -> String {
+    let pair = match fmus {
+        Fmus::Octorotor => "",
+        Fmus::System => "-system",
+    };
+    let std = match std {
         Std::Fmi2 => "",
         Std::Fmi3 => "-fmi3",
-    }
+    };
+    format!("{pair}{std}")
 }
 
 fn positive_seconds(s: &str) -> Result<f64, String> {
@@ -96,19 +132,34 @@ fn message(p: &(dyn std::any::Any + Send)) -> String {
 
 fn main() {
     let a = Args::parse();
+    let fmus = a.fmus.fmus();
     let options = |std: Std| Options {
         cross_fmu: !a.no_cross,
         std,
+        fmus,
         ..Options::default()
     };
-    // A missing or unloadable binary is a setup error, said once, not a panic per program.
-    for which in reliability::binaries::Which::BOTH {
-        if let Err(e) = reliability::fmu::Loaded::load(which) {
-            eprintln!("error: cannot load {}: {e}", which.model_identifier());
+    if let (Some(system), Some(gains)) = (&a.system, &a.gains) {
+        if fmus != Fmus::System {
+            eprintln!("error: --system and --gains need --fmus system");
+            std::process::exit(2);
+        }
+        if let Err(e) = reliability::binaries::set_system_files(system, gains) {
+            eprintln!("error: --system / --gains: {e}");
             std::process::exit(2);
         }
     }
-    reliability::fuzz::Harness::global();
+    // A missing or unloadable binary is a setup error, said once, not a panic per program.
+    let harness = match fmus {
+        Fmus::Octorotor => reliability::fuzz::Harness::load(),
+        Fmus::System => reliability::fuzz::Harness::load_system(),
+    };
+    if let Err(e) = harness {
+        eprintln!("error: cannot load the {} FMUs: {e}", fmus.name());
+        std::process::exit(2);
+    }
+    drop(harness);
+    reliability::fuzz::Harness::global_for(fmus);
     // Violations are panics caught per program and reported below; the default hook would
     // print each one a second time.
     std::panic::set_hook(Box::new(|_| {}));
@@ -157,7 +208,7 @@ fn main() {
                 Ok(stats) => total.merge(&stats),
                 Err(p) => {
                     let m = message(p.as_ref());
-                    let file = out.join(format!("seed{}-program{n}{}.bin", a.seed, tag(std)));
+                    let file = out.join(format!("seed{}-program{n}{}.bin", a.seed, tag(fmus, std)));
                     std::fs::write(&file, &data).expect("write the reproducer");
                     eprintln!("VIOLATION ({}, {}): {m}", std.name(), file.display());
                     violations.push(m);
@@ -186,8 +237,17 @@ fn main() {
             a.seconds, a.programs
         );
     }
+    if fmus == Fmus::System {
+        let h = reliability::fuzz::Harness::global_for(fmus);
+        println!(
+            "the generated FMUs {} and {} of {}",
+            h.plant.identifier,
+            h.ftc.identifier,
+            reliability::binaries::system_files().system.display()
+        );
+    }
     for (k, &std) in stds.iter().enumerate() {
-        report(std, &totals[k], &violations[k], secs);
+        report(fmus, std, &totals[k], &violations[k], secs);
     }
     if violations.iter().any(|v| !v.is_empty()) {
         std::process::exit(1);
@@ -195,13 +255,18 @@ fn main() {
 }
 
 /// The figures of one standard's programs.
-fn report(std: Std, total: &Stats, violations: &[String], secs: f64) {
+fn report(fmus: Fmus, std: Std, total: &Stats, violations: &[String], secs: f64) {
     let (label, functions) = match std {
         Std::Fmi2 => (String::new(), reliability::fuzz::oracle::F::COUNT),
         Std::Fmi3 => (
             format!("{}: ", std.name()),
             reliability::fuzz::oracle::F::COUNT3,
         ),
+    };
+    // The generated pair's lines say so; the octorotor lines are as they were.
+    let label = match fmus {
+        Fmus::Octorotor => label,
+        Fmus::System => format!("generated pair: {label}"),
     };
     if std == Std::Fmi3 {
         println!("{}:", std.name());

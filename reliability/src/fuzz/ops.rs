@@ -12,7 +12,7 @@
 //! lengths always match real allocations: a master that lies about a length is undefined
 //! behaviour in the master.
 
-use crate::binaries::Which;
+use crate::binaries::{Fmus, Which};
 
 /// Reads the fuzz input.
 pub struct Src<'a> {
@@ -293,8 +293,10 @@ pub enum Op {
         fmu_type: i32,
         /// 0 right, 1 the other FMU's, 2 garbage, 3 NULL.
         guid: u8,
-        /// 0 NULL, 1 the shipped resources, 2 resources with a corrupt gains file,
-        /// 3 a directory that does not exist, 4 a non-file URI, 5 garbage.
+        /// 0 NULL, 1 the shipped resources, 2 resources with a corrupt gains file (the
+        /// generated pair: with the gains of another system), 3 a directory that does not
+        /// exist, 4 a non-file URI, 5 garbage; the generated pair only: 6 the resources of
+        /// another system (a valid directory of another interface).
         resources: u8,
         /// 0 NULL `functions`, 1 no logger, 2 our logger.
         callbacks: u8,
@@ -451,6 +453,11 @@ pub struct Options {
     /// added (the FMI 3.0 arguments read extra bytes only in FMI 3.0 programs), so their
     /// reproducers and the seeded figures stay valid.
     pub std: Std,
+    /// The pair of binaries the program drives. Octorotor programs decode exactly as before
+    /// the generated pair was added; for the generated pair, whose binaries refuse to
+    /// instantiate without their resources, `resources` reads its byte differently (the right
+    /// directory about half of the time, and the other system's resources as a seventh case).
+    pub fmus: Fmus,
 }
 
 impl Default for Options {
@@ -459,6 +466,7 @@ impl Default for Options {
             cross_fmu: true,
             max_ops: 256,
             std: Std::Fmi2,
+            fmus: Fmus::Octorotor,
         }
     }
 }
@@ -684,7 +692,13 @@ fn op(s: &mut Src, o: &Options) -> Op {
                 2 => 3,
                 _ => 0,
             },
-            resources: s.u8() % 6,
+            resources: match o.fmus {
+                Fmus::Octorotor => s.u8() % 6,
+                Fmus::System => match s.u8() % 14 {
+                    k @ 0..=6 => k,
+                    _ => 1,
+                },
+            },
             callbacks: match s.u8() % 10 {
                 0 => 0,
                 1 => 1,

@@ -8,6 +8,7 @@
 //! modelica/fmi-standard at tag v3.0.2) and the deviations docs/fmi.md, "FMI 3.0", documents.
 
 pub use super::ops::Std;
+use crate::binaries::{Fmus, Which};
 use crate::fmu::{Loaded, Var};
 use fmi2_import::{Causality, Initial, VarType, Variability};
 use sha2::{Digest, Sha256};
@@ -353,6 +354,31 @@ impl F {
     /// The FMI 3.0 functions without an FMI 2.0 counterpart (all refused by these FMUs).
     pub fn fmi3_only(self) -> bool {
         FMI3_ONLY.contains(&self)
+    }
+}
+
+/// May an instantiation with the resource location `resources` (the codes of
+/// `Op::Instantiate`: 0 NULL, 1 the pair's resources, 2 a corrupt gains file or, for the
+/// generated pair, the gains of another system, 3 a missing directory, 4 not a local location
+/// of the standard's form, 5 garbage, 6 another system's resources) succeed, all other
+/// arguments being right?
+///
+/// - The octorotor FMUs have their interface compiled in and read nothing at instantiation
+///   (the controller's gains are a parameter read at initialization): every location is
+///   accepted.
+/// - The generated pair (docs/fmi.md, "The generated FMUs of a system file") builds its
+///   interface at instantiation from `resources/system.toml` (the controller: and
+///   `resources/gains.toml`) in the location the master passes. Without a local directory
+///   holding them (0, 3, 4, 5) there is no interface, so no instance; the controller refuses
+///   gains made for another system (2; the plant reads no gains); another system's valid
+///   resources (6) are another interface, whose GUID is not this pair's.
+///
+/// A refusal is a NULL instance with one logged error line naming the function (checked by
+/// the executor), never a crash.
+pub fn instantiation_accepts(fmus: Fmus, which: Which, resources: u8) -> bool {
+    match fmus {
+        Fmus::Octorotor => true,
+        Fmus::System => resources == 1 || (resources == 2 && which == Which::Plant),
     }
 }
 

@@ -31,7 +31,7 @@
 use super::ops::*;
 use super::oracle::{self, F, Header, M};
 use crate::abi::{self, C, State};
-use crate::binaries::{self, Which};
+use crate::binaries::{self, Fmus, Which};
 use crate::fmu::Loaded;
 use crate::log::{self, Sink};
 use abi3::{Abi, GUARD, GUARD_PTR, Refs, var_type};
@@ -44,33 +44,50 @@ use std::ffi::{CStr, CString};
 use std::fmt::Write as _;
 use std::hash::{DefaultHasher, Hash, Hasher};
 
-/// Both FMUs, loaded once per process.
+/// Both FMUs of a pair, loaded once per process.
 pub struct Harness {
+    /// Which pair.
+    pub fmus: Fmus,
     pub plant: Loaded,
     pub ftc: Loaded,
-    resources_ok: String,
-    resources_bad: String,
+    /// The resource locations of `Op::Instantiate`'s codes 1, 2 and 6 as `file:` URIs
+    /// (FMI 2.0's `fmuResourceLocation`): the pair's resources, the corrupt (octorotor) or
+    /// another system's (generated pair) gains, another system's resources.
+    uris: [String; 3],
     /// The same directories as native paths (FMI 3.0's `resourcePath`).
-    dir_ok: String,
-    dir_bad: String,
+    dirs: [String; 3],
     gains_ok: String,
     gains_bad: String,
 }
 
 impl Harness {
+    /// The octorotor pair.
     pub fn load() -> Result<Harness, String> {
         let ok_dir = binaries::ftc_resources();
         let bad_dir = binaries::corrupt_ftc_resources();
-        let uri = |p: &std::path::Path| format!("file://{}/", p.display());
         Ok(Harness {
+            fmus: Fmus::Octorotor,
             plant: Loaded::load(Which::Plant)?,
             ftc: Loaded::load(Which::Ftc)?,
-            resources_ok: uri(ok_dir),
-            resources_bad: uri(bad_dir),
-            dir_ok: format!("{}/", ok_dir.display()),
-            dir_bad: format!("{}/", bad_dir.display()),
+            uris: [ok_dir, bad_dir, ok_dir].map(uri),
+            dirs: [ok_dir, bad_dir, ok_dir].map(dir),
             gains_ok: ok_dir.join("gains.toml").display().to_string(),
             gains_bad: bad_dir.join("gains.toml").display().to_string(),
+        })
+    }
+    /// The generated pair of [`binaries::system_files`]: the generic binaries, the XML
+    /// `octoftc fmus` writes for that system, its resources directories.
+    pub fn load_system() -> Result<Harness, String> {
+        let f = binaries::system_files();
+        let dirs = [&f.resources, &f.other_gains, &f.other_system];
+        Ok(Harness {
+            fmus: Fmus::System,
+            plant: Loaded::load_system(Which::Plant, f)?,
+            ftc: Loaded::load_system(Which::Ftc, f)?,
+            uris: dirs.map(|d| uri(d)),
+            dirs: dirs.map(|d| dir(d)),
+            gains_ok: f.resources.join("gains.toml").display().to_string(),
+            gains_bad: f.other_gains.join("gains.toml").display().to_string(),
         })
     }
     pub fn fmu(&self, w: Which) -> &Loaded {
@@ -79,11 +96,30 @@ impl Harness {
             Which::Ftc => &self.ftc,
         }
     }
-    /// The process-wide harness (libFuzzer and fuzz-campaign run many programs per process).
+    /// The process-wide octorotor harness (libFuzzer and fuzz-campaign run many programs per
+    /// process).
     pub fn global() -> &'static Harness {
-        static H: std::sync::OnceLock<Harness> = std::sync::OnceLock::new();
-        H.get_or_init(|| Harness::load().unwrap_or_else(|e| panic!("{e}")))
+        Self::global_for(Fmus::Octorotor)
     }
+    /// The process-wide harness of a pair.
+    pub fn global_for(fmus: Fmus) -> &'static Harness {
+        static H: [std::sync::OnceLock<Harness>; 2] =
+            [std::sync::OnceLock::new(), std::sync::OnceLock::new()];
+        H[fmus as usize].get_or_init(|| {
+            match fmus {
+                Fmus::Octorotor => Harness::load(),
+                Fmus::System => Harness::load_system(),
+            }
+            .unwrap_or_else(|e| panic!("{e}"))
+        })
+    }
+}
+
+fn uri(p: &std::path::Path) -> String {
+    format!("file://{}/", p.display())
+}
+fn dir(p: &std::path::Path) -> String {
+    format!("{}/", p.display())
 }
 
 fn idx(w: Which) -> usize {
@@ -389,8 +425,8 @@ impl<'h> World<'h> {
                         self,
                         "{} of {} accepted an instance of {} ({})",
                         f.name_in(self.std),
-                        fw.model_identifier(),
-                        w.model_identifier(),
+                        self.h.fmu(fw).identifier,
+                        self.h.fmu(w).identifier,
                         self.status_name(r)
                     );
                 }
@@ -1078,6 +1114,8 @@ impl<'h> World<'h> {
         let (name_bytes, name_ok) = self.instance_name(w, slot, name);
         let fmu = self.h.fmu(w);
         let (guid_s, res) = self.identity(w, guid, resources);
+        // The generated pair's interface comes from the resources (oracle).
+        let resources_ok = oracle::instantiation_accepts(self.h.fmus, w, resources);
         let sink = Box::<Sink>::default();
         let cb = Box::new(log::callbacks(&*sink, callbacks == 2));
         let functions: *const CallbackFunctions = if callbacks == 0 {
@@ -1103,7 +1141,7 @@ impl<'h> World<'h> {
                         logging_on,
                     )
                 },
-                callbacks != 0 && name_ok && fmu_type == 1 && guid == 0,
+                callbacks != 0 && name_ok && fmu_type == 1 && guid == 0 && resources_ok,
             ),
             // A NULL logMessage is legal in FMI 3.0: the instance then logs nothing.
             Std::Fmi3 => (
@@ -1116,7 +1154,7 @@ impl<'h> World<'h> {
                     callbacks == 2,
                     [visible, logging_on],
                 ),
-                name_ok && fmu_type == 1 && guid == 0,
+                name_ok && fmu_type == 1 && guid == 0 && resources_ok,
             ),
         };
         for e in sink.all().iter().filter(|_| self.std == Std::Fmi2) {
@@ -1132,9 +1170,10 @@ impl<'h> World<'h> {
     }
 
     /// The GUID / instantiation token (0 right, 1 the other FMU's, 2 garbage, 3 NULL) and the
-    /// resource location (0 NULL, 1 the shipped resources, 2 with a corrupt gains file, 3 a
-    /// directory that does not exist, 4 not what the standard asks for, 5 garbage): a `file:`
-    /// URI in FMI 2.0, a native path with a trailing separator in FMI 3.0.
+    /// resource location (0 NULL, 1 the shipped resources, 2 with a corrupt gains file or
+    /// another system's gains, 3 a directory that does not exist, 4 not what the standard asks
+    /// for, 5 garbage, 6 another system's resources): a `file:` URI in FMI 2.0, a native path
+    /// with a trailing separator in FMI 3.0.
     fn identity(&self, w: Which, guid: u8, resources: u8) -> (Option<CString>, Option<CString>) {
         let guid_s: Option<CString> = match guid {
             0 => Some(CString::new(self.h.fmu(w).guid.clone()).expect("GUID")),
@@ -1143,26 +1182,21 @@ impl<'h> World<'h> {
             _ => None,
         };
         let h = self.h;
-        let (ok, bad, missing, wrong) = match self.std {
+        let (known, missing, wrong) = match self.std {
             Std::Fmi2 => (
-                &h.resources_ok,
-                &h.resources_bad,
+                &h.uris,
                 "file:///nonexistent/resources/",
                 "http://example.invalid/resources/",
             ),
-            Std::Fmi3 => (
-                &h.dir_ok,
-                &h.dir_bad,
-                "/nonexistent/resources/",
-                &h.resources_ok[..],
-            ),
+            Std::Fmi3 => (&h.dirs, "/nonexistent/resources/", &h.uris[0][..]),
         };
         let res: Option<CString> = match resources {
             0 => None,
-            1 => Some(CString::new(ok.clone()).expect("location")),
-            2 => Some(CString::new(bad.clone()).expect("location")),
+            1 => Some(CString::new(known[0].clone()).expect("location")),
+            2 => Some(CString::new(known[1].clone()).expect("location")),
             3 => Some(CString::new(missing).expect("location")),
             4 => Some(CString::new(wrong).expect("location")),
+            6 => Some(CString::new(known[2].clone()).expect("location")),
             _ => Some(c"\x01%s%n".to_owned()),
         };
         (guid_s, res)
@@ -1204,7 +1238,7 @@ impl<'h> World<'h> {
         let name_bytes = match name {
             Str::Text("inst") => {
                 let mut b =
-                    format!("{}-{slot}-{}", w.model_identifier(), self.counter).into_bytes();
+                    format!("{}-{slot}-{}", self.h.fmu(w).identifier, self.counter).into_bytes();
                 b.push(0);
                 Some(b)
             }
