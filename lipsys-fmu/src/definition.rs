@@ -47,9 +47,20 @@ pub fn sha256_text(text: &str) -> String {
     s
 }
 
+/// The text of `dir/file`: a regular file of at most the size `lipsys` reads of its kind
+/// (`lipsys::system::MAX_FILE_BYTES`, `lipsys::gains::MAX_FILE_BYTES`), as `synth` reads it.
+/// The directory is the master's resource location, so `resources/system.toml` may be a FIFO
+/// (an unbounded read would block the instantiation forever) or a link to `/dev/zero` (read
+/// until the host runs out of memory): refused by kind before it is opened
+/// (docs/reliability.md, F15, as F6 for the octorotor's gains file).
 fn read(dir: &Path, file: &str) -> Result<String, ModelError> {
     let path = dir.join(file);
-    std::fs::read_to_string(&path).map_err(|e| {
+    let max = if file == GAINS_FILE {
+        lipsys::gains::MAX_FILE_BYTES
+    } else {
+        lipsys::system::MAX_FILE_BYTES
+    };
+    lipsys::files::read_bounded(&path, max).map_err(|e| {
         ModelError::invalid(format!(
             "cannot read {}: {e} (a generated FMU carries its system in resources/{file})",
             path.display()

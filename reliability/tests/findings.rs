@@ -771,3 +771,74 @@ fn an_fmi3_discarded_step_leaves_no_trace_and_may_be_retried() {
         last_error(&fmi2)
     );
 }
+
+/// F15: the generated FMUs of a system file read `resources/system.toml` (and the controller
+/// `resources/gains.toml`) from the master's resource location at instantiation with an
+/// unbounded read: a FIFO there blocked fmi2Instantiate forever, and a link to `/dev/zero` was
+/// read until the address space ran out (1 GB in 1 s under `ulimit -v 2000000`; without a
+/// limit, the host's memory). Both files are now read as `synth` reads them (a regular file of
+/// at most `lipsys`'s bound, its kind checked before it is opened): the instantiation returns
+/// NULL at once with the reason logged, through both ABIs.
+#[cfg(unix)]
+#[test]
+fn a_resources_file_that_never_ends_is_refused_without_reading_it() {
+    within(Duration::from_secs(60), || {
+        let files = reliability::binaries::system_files();
+        let dir = tempfile::tempdir().unwrap();
+        let system = std::fs::read(&files.system).unwrap();
+        let gains = std::fs::read(&files.gains).unwrap();
+        // (directory, file replaced by something that never ends, how it never ends)
+        let mut cases = Vec::new();
+        for (k, (endless, kind)) in [
+            ("system.toml", "fifo"),
+            ("system.toml", "zero"),
+            ("gains.toml", "fifo"),
+            ("gains.toml", "zero"),
+            ("system.toml", "dir"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let d = dir.path().join(format!("case{k}"));
+            std::fs::create_dir(&d).unwrap();
+            for (name, text) in [("system.toml", &system), ("gains.toml", &gains)] {
+                if name != endless {
+                    std::fs::write(d.join(name), text).unwrap();
+                }
+            }
+            let target = d.join(endless);
+            match kind {
+                "fifo" => assert!(
+                    std::process::Command::new("mkfifo")
+                        .arg(&target)
+                        .status()
+                        .unwrap()
+                        .success()
+                ),
+                "zero" => std::os::unix::fs::symlink("/dev/zero", &target).unwrap(),
+                _ => std::fs::create_dir(&target).unwrap(),
+            }
+            cases.push((d, endless));
+        }
+        for std in Std::BOTH {
+            for which in Which::BOTH {
+                let fmu = Loaded::load_system(which, files).unwrap();
+                for (d, endless) in &cases {
+                    if which == Which::Plant && *endless == "gains.toml" {
+                        continue; // the plant reads no gains
+                    }
+                    let started = Instant::now();
+                    let location = format!("file://{}/", d.display());
+                    let e = Slave::new_in(&fmu, "endless", Some(&location), std)
+                        .err()
+                        .unwrap_or_else(|| panic!("{std:?} {which:?} {d:?} was accepted"));
+                    assert!(
+                        e.contains("not a regular file"),
+                        "{std:?} {which:?} {d:?}: {e}"
+                    );
+                    assert!(started.elapsed() < Duration::from_secs(2), "{d:?}");
+                }
+            }
+        }
+    });
+}
