@@ -144,11 +144,15 @@ impl<'h> World<'h> {
 
     /// fmi3DoStep's out-arguments after OK or Discard: every flag written as a byte 0/1, no
     /// event and no early return (neither was allowed), lastSuccessfulTime the step's end
-    /// after OK and within the step after a discard.
+    /// after OK and, after a discard, the FMU's last successful time before the call: a
+    /// discard leaves the FMU in the state before the call (FMI 3.0 §2.2.3, F14), whose time
+    /// is only within the tolerance of the master's t_k, so it may lie outside [t_k, t_k + h]
+    /// when h is below the tolerance (the fuzzer's finding on the generated plant: t_k =
+    /// −5e-10, h = 1e-300, the FMU at 0; the bound "within the step" was the oracle's error).
     pub(super) fn check_step_outputs(
         &mut self,
-        _w: Which,
-        _s: usize,
+        w: Which,
+        s: usize,
         r: i32,
         flags: [u8; 3],
         last: f64,
@@ -169,13 +173,14 @@ impl<'h> World<'h> {
         let ok = if r == abi::OK {
             last.to_bits() == end.to_bits()
         } else {
-            last.is_finite() && last <= end
+            last == self.inst(w, s).sh.last_successful_time
         };
         if !ok {
             violation!(
                 self,
-                "fmi3DoStep returned {} with lastSuccessfulTime = {last:e} (step end {end:e})",
-                f3::status_name(r)
+                "fmi3DoStep returned {} with lastSuccessfulTime = {last:e} (step end {end:e}, the FMU's last successful time before the call {:e})",
+                f3::status_name(r),
+                self.inst(w, s).sh.last_successful_time
             );
         }
     }
