@@ -18,6 +18,10 @@ pub enum EquilibriumError {
     NotHeld { rows: String },
     #[error("setpoint `{name}` = {value} is not finite")]
     NonFinite { name: String, value: f64 },
+    #[error(
+        "the setpoint is beyond what f64 represents: at it, d({state})/dt = A x_r + B u + f(x_r, u) is not finite"
+    )]
+    Overflow { state: String },
     #[error("setpoint has {found} entries, expected {expected} (one per state)")]
     Length { found: usize, expected: usize },
 }
@@ -41,6 +45,29 @@ fn describe(sys: &System, r: &DVector<f64>, tol: f64) -> String {
         .map(|(i, v)| format!("d({})/dt = {v:.6}", sys.states[i]))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// A setpoint near f64::MAX overflows A x (the tolerance is then infinite, the residual NaN,
+/// and no comparison with the tolerance fails): that is no equilibrium, and u would be NaN
+/// (docs/reliability.md, F16). The state named is the first row whose derivative is not
+/// finite, else the largest entry of `x`.
+fn overflow(
+    sys: &System,
+    x: &[f64],
+    u: &[f64],
+    r: &DVector<f64>,
+    tol: f64,
+) -> Result<(), EquilibriumError> {
+    let row = r.iter().position(|v| !v.is_finite());
+    if row.is_none() && tol.is_finite() && u.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    let largest = (0..x.len())
+        .max_by(|&i, &k| x[i].abs().total_cmp(&x[k].abs()))
+        .unwrap_or(0);
+    Err(EquilibriumError::Overflow {
+        state: sys.states[row.unwrap_or(largest)].clone(),
+    })
 }
 
 /// u_ff with A x_r + B u_ff + f(x_r, u_ff) = 0.
@@ -78,6 +105,7 @@ pub fn feed_forward(sys: &System, x_r: &[f64]) -> Result<Vec<f64>, EquilibriumEr
         }
     }
     let r = residual(sys, x_r, &u);
+    overflow(sys, x_r, &u, &r, tol)?;
     if r.amax() > tol {
         return Err(EquilibriumError::NotHeld {
             rows: describe(sys, &r, tol),
@@ -129,6 +157,7 @@ pub fn equilibrium(
     }
     let r = residual(sys, &x, &u);
     let tol = tolerance(sys, &x);
+    overflow(sys, &x, &u, &r, tol)?;
     if r.amax() > tol {
         return Err(EquilibriumError::NotHeld {
             rows: describe(sys, &r, tol),

@@ -842,3 +842,56 @@ fn a_resources_file_that_never_ends_is_refused_without_reading_it() {
         }
     });
 }
+
+/// F16 (found by `fuzz-campaign --fmus system --std both --seed 2026 --seconds 300`, FMI 2.0
+/// program 359 501): the generated controller with setpoints of ±f64::MAX (`r.theta_m`,
+/// `r.theta_l` of the flexible-joint robot) returned fmi2Fatal at ExitInitializationMode ("non-finite
+/// value NaN of \"u\" after initialization", the layer's last guard): A x_r overflowed, so the
+/// equilibrium check compared a NaN residual with an infinite tolerance, which never fails, and
+/// u_ff = NaN was taken for the input that holds the setpoint. `lipsys::equilibrium` now
+/// refuses a setpoint whose residual overflows ("beyond what f64 represents"), so the FMU
+/// returns fmi2Error naming it and stays in initialization mode, where a sane setpoint is
+/// accepted — through both ABIs.
+#[test]
+fn a_setpoint_beyond_f64_is_a_parameter_error_not_a_fatal() {
+    let files = reliability::binaries::system_files();
+    let location = format!("file://{}/", files.resources.display());
+    let fmu = Loaded::load_system(Which::Ftc, files).unwrap();
+    let setpoints: Vec<String> = fmu
+        .vars
+        .iter()
+        .filter(|v| v.name.starts_with("r."))
+        .map(|v| v.name.clone())
+        .collect();
+    assert!(setpoints.len() >= 2, "{setpoints:?}");
+    let huge = [f64::MAX, -f64::MAX];
+    for std in Std::BOTH {
+        for (k, name) in setpoints.iter().enumerate() {
+            for x in huge {
+                let other = &setpoints[(k + 2) % setpoints.len()];
+                let mut s = Slave::new_in(&fmu, "huge-setpoint", Some(&location), std).unwrap();
+                let e = s
+                    .initialize(0.0, &[(name.as_str(), x), (other.as_str(), x)], &[])
+                    .expect_err("a setpoint beyond f64 was accepted");
+                assert!(e.contains("fmi2Error"), "{std:?} {name} = {x}: {e}");
+                let reason = last_error(&s);
+                assert!(
+                    reason.contains("beyond what f64 represents"),
+                    "{std:?} {name} = {x}: {reason}"
+                );
+                assert!(
+                    s.messages().iter().all(|m| m.status != abi::FATAL),
+                    "{std:?}"
+                );
+                // Still in initialization mode: a sane setpoint initialises.
+                for n in [name, other] {
+                    assert_eq!(s.set_real(fmu.vr(n), 0.0), abi::OK, "{std:?} {n}");
+                }
+                let c = s.component();
+                // SAFETY: `c` is the live instance of `s`.
+                let r = unsafe { fmu.abi(std).exit_initialization_mode(c) };
+                assert_eq!(r, abi::OK, "{std:?}: {:?}", s.messages().last());
+            }
+        }
+    }
+}
