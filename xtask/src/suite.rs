@@ -31,6 +31,11 @@ const FUZZ_SMOKE_CAP_SECONDS: &str = "110";
 /// 3.0 program costs more (arrays, every op through the array layout); about 30 s too.
 const FUZZ3_SMOKE_SEED: &str = "20261218";
 const FUZZ3_SMOKE_PROGRAMS: &str = "10000";
+/// The generated FMUs of a system file (the flexible-joint robot; issue 21), through both ABIs
+/// in one run: 10 000 programs each took 2.6 s (FMI 2.0) and 3.4 s (FMI 3.0) on the loaded
+/// 2-core machine (docs/reliability.md, "The generated FMUs of a system file").
+const FUZZ_SYSTEM_SMOKE_SEED: &str = "20261225";
+const FUZZ_SYSTEM_SMOKE_PROGRAMS: &str = "10000";
 
 /// clippy-driver as the workspace's rustc wrapper, with clippy's arguments as `cargo clippy --
 /// -D warnings` passes them (`CLIPPY_ARGS`, separated by `__CLIPPY_HACKERY__`).
@@ -177,25 +182,40 @@ fn is_summary(line: &str) -> bool {
     line.starts_with("test result:") || (counts && timed)
 }
 
-/// A seeded fuzz-campaign run through the `std` ABI (`fmi2` | `fmi3`): the binary `cargo test`
-/// built (cargo builds a package's binaries for its integration tests), run as it is — `cargo run
-/// -p reliability` would unify the dependencies' features over `reliability` alone and build
-/// some of them again.
-fn fuzz_smoke(root: &Path, cargo: &str, std: &str, seed: &str, programs: &str) -> Command {
+/// A seeded fuzz-campaign run through the `std` ABI (`fmi2` | `fmi3` | `both`) of the pair
+/// `fmus` (`octorotor` | `system`, the generated FMUs of the default system file): the binary
+/// `cargo test` built (cargo builds a package's binaries for its integration tests), run as it
+/// is — `cargo run -p reliability` would unify the dependencies' features over `reliability`
+/// alone and build some of them again.
+fn fuzz_smoke(
+    root: &Path,
+    cargo: &str,
+    fmus: &str,
+    std: &str,
+    seed: &str,
+    programs: &str,
+) -> Command {
     let debug = crate::fmus::target_dir(root).join("debug");
     let built = debug.join(format!("fuzz-campaign{}", std::env::consts::EXE_SUFFIX));
+    // The debug cdylibs the reliability tests built (reliability/src/binaries.rs), named, so
+    // the campaign does not build them again.
+    let cdylibs: [(&str, &str); 2] = if fmus == "system" {
+        [
+            ("LIPSYS_PLANT_SO", crate::fmus::SYSTEM_BINARIES[0]),
+            ("LIPSYS_FTC_SO", crate::fmus::SYSTEM_BINARIES[1]),
+        ]
+    } else {
+        [
+            ("OCTOFTC_PLANT_SO", crate::fmus::FMUS[0].model_identifier),
+            ("OCTOFTC_FTC_SO", crate::fmus::FMUS[1].model_identifier),
+        ]
+    };
     let mut c = if built.is_file() {
         let mut c = Command::new(built);
-        // The debug cdylibs `cargo test` built, named, so the campaign does not build them
-        // again with the features of `-p fmu-plant -p fmu-controller` (reliability/src/binaries.rs).
-        for (var, fmu) in [
-            ("OCTOFTC_PLANT_SO", &crate::fmus::FMUS[0]),
-            ("OCTOFTC_FTC_SO", &crate::fmus::FMUS[1]),
-        ] {
+        for (var, name) in cdylibs {
             let so = debug.join(format!(
-                "{}{}{}",
+                "{}{name}{}",
                 std::env::consts::DLL_PREFIX,
-                fmu.model_identifier,
                 std::env::consts::DLL_SUFFIX
             ));
             if so.is_file() {
@@ -216,6 +236,9 @@ fn fuzz_smoke(root: &Path, cargo: &str, std: &str, seed: &str, programs: &str) -
         ]);
         c
     };
+    if fmus == "system" {
+        c.args(["--fmus", "system"]);
+    }
     c.current_dir(root).args([
         "--std",
         std,
@@ -354,6 +377,7 @@ pub fn run(root: &Path) -> Result<()> {
                 Ok(fuzz_smoke(
                     root,
                     &cargo,
+                    "octorotor",
                     "fmi2",
                     FUZZ_SMOKE_SEED,
                     FUZZ_SMOKE_PROGRAMS,
@@ -369,9 +393,27 @@ pub fn run(root: &Path) -> Result<()> {
                 Ok(fuzz_smoke(
                     root,
                     &cargo,
+                    "octorotor",
                     "fmi3",
                     FUZZ3_SMOKE_SEED,
                     FUZZ3_SMOKE_PROGRAMS,
+                ))
+            }),
+            is_fuzz_figure,
+            Gate::None,
+        ),
+        // The generated FMUs of a system file (docs/reliability.md, "The generated FMUs of a
+        // system file"): both ABIs in one run, each program through each.
+        (
+            "fuzz smoke (generated pair)",
+            Box::new(|| {
+                Ok(fuzz_smoke(
+                    root,
+                    &cargo,
+                    "system",
+                    "both",
+                    FUZZ_SYSTEM_SMOKE_SEED,
+                    FUZZ_SYSTEM_SMOKE_PROGRAMS,
                 ))
             }),
             is_fuzz_figure,
