@@ -32,7 +32,7 @@ const FUZZ_SMOKE_CAP_SECONDS: &str = "110";
 const FUZZ3_SMOKE_SEED: &str = "20261218";
 const FUZZ3_SMOKE_PROGRAMS: &str = "10000";
 /// The generated FMUs of a system file (the flexible-joint robot; issue 21), through both ABIs
-/// in one run: 10 000 programs each took 2.6 s (FMI 2.0) and 3.4 s (FMI 3.0) on the loaded
+/// in one run: 10 000 programs through each took 5.9 s in all (0 violations) on the loaded
 /// 2-core machine (docs/reliability.md, "The generated FMUs of a system file").
 const FUZZ_SYSTEM_SMOKE_SEED: &str = "20261225";
 const FUZZ_SYSTEM_SMOKE_PROGRAMS: &str = "10000";
