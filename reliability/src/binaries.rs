@@ -211,8 +211,9 @@ const EXAMPLES: [(&str, &str); 2] = [
 
 static SYSTEM: OnceLock<SystemFiles> = OnceLock::new();
 
-/// Choose the system of [`Fmus::System`] (before its first use; `None`: the default, the
-/// flexible-joint robot). The "other system" is the first example whose file differs.
+/// Choose the system of [`Fmus::System`] before its first use (without a call: the
+/// flexible-joint robot of examples/systems/). The "other system" is the first example whose
+/// file differs; an error if the process already uses another system.
 pub fn set_system_files(system: &Path, gains: &Path) -> Result<&'static SystemFiles, String> {
     let made = make_system_files(system, gains)?;
     let set = SYSTEM.get_or_init(|| made.clone());

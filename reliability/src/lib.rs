@@ -7,7 +7,8 @@
 //! - [`abi`]: every exported function of one binary, resolved with libloading;
 //! - [`log`]: the C-variadic logger (`csrc/logger.c`) and the per-instance message sink;
 //! - [`binaries`]: which `.so` files are loaded (the fresh debug cdylibs, or the files named
-//!   by `OCTOFTC_PLANT_SO` / `OCTOFTC_FTC_SO`, e.g. an AddressSanitizer build);
+//!   by `OCTOFTC_PLANT_SO` / `OCTOFTC_FTC_SO`, e.g. an AddressSanitizer build), and for the
+//!   generated FMUs of a system file (`LIPSYS_PLANT_SO` / `LIPSYS_FTC_SO`) their resources;
 //! - [`closed_loop`]: the plant and the controller connected as SPEC §9 steps them (the
 //!   dead-rotor cases, the threads test, the soak), every step folded into a digest;
 //! - [`face`]: each standard's C ABI as the plain master [`slave`] drives it, one trait for
