@@ -2,6 +2,6 @@
 
 use lipsys_fmu::PlantModel;
 
-fmi2::export_fmi2!(PlantModel);
+fmi2::export_fmi2!(PlantModel, interface_at_instantiation);
 // The same binary is the FMI 3.0 FMU: all its symbols are fmi3*, none clashes (docs/fmi.md).
-fmi3::export_fmi3!(PlantModel);
+fmi3::export_fmi3!(PlantModel, interface_at_instantiation);
