@@ -268,6 +268,20 @@ fn default_fmu(name: &str) -> PathBuf {
 }
 
 impl FmuArgs {
+    /// With `--system`: its gains file (clap requires it), and none of the octorotor's FMU
+    /// options, which a system's own FMUs replace (`verb`: what the command does with them).
+    fn system_gains(&self, verb: &str) -> Result<&std::path::Path> {
+        if self.plant_fmu.is_some() || self.controller_fmu.is_some() || self.plant.is_some() {
+            anyhow::bail!(
+                "--system {verb} the system's own FMUs: --plant-fmu, --controller-fmu and --plant are the octorotor's"
+            );
+        }
+        Ok(self
+            .gains
+            .as_deref()
+            .expect("clap: --system requires --gains"))
+    }
+
     /// `--X-fmu`, else the standard's environment variable, else its default file.
     fn path(&self, given: &Option<PathBuf>, file: &str, env2: &str) -> PathBuf {
         let (env, default) = match self.fmi {
@@ -632,19 +646,7 @@ fn open_system(
 fn sweep_system(args: SweepArgs) -> Result<()> {
     use octoftc::system_sweep::{self, SystemSweep};
     let system = args.system.as_deref().expect("--system is given");
-    let gains = args
-        .fmus
-        .gains
-        .as_deref()
-        .expect("clap: --system requires --gains");
-    if args.fmus.plant_fmu.is_some()
-        || args.fmus.controller_fmu.is_some()
-        || args.fmus.plant.is_some()
-    {
-        anyhow::bail!(
-            "--system sweeps the system's own FMUs: --plant-fmu, --controller-fmu and --plant are the octorotor's"
-        );
-    }
+    let gains = args.fmus.system_gains("sweeps")?;
     if let Some(jobs) = args.jobs {
         rayon::ThreadPoolBuilder::new()
             .num_threads(jobs.max(1))
@@ -721,19 +723,7 @@ fn run_system(args: RunArgs) -> Result<()> {
     use octoftc::system_report::{Accumulator, SystemTrace};
     use octoftc::system_run::fly;
     let system = args.system.as_deref().expect("--system is given");
-    let gains = args
-        .fmus
-        .gains
-        .as_deref()
-        .expect("clap: --system requires --gains");
-    if args.fmus.plant_fmu.is_some()
-        || args.fmus.controller_fmu.is_some()
-        || args.fmus.plant.is_some()
-    {
-        anyhow::bail!(
-            "--system flies the system's own FMUs: --plant-fmu, --controller-fmu and --plant are the octorotor's"
-        );
-    }
+    let gains = args.fmus.system_gains("flies")?;
     let (fmus, spec, variant) = open_system(&SystemArgs {
         system,
         gains,

@@ -78,8 +78,9 @@ fn number(text: &str, what: &str, spec: &str) -> Result<f64> {
     }
 }
 
-/// Parses `NAME=LO:HI[:N]` and checks NAME and the range against the FMUs.
-pub fn parse(spec: &str, fmus: &ClosedLoopFmus) -> Result<Param> {
+/// `NAME=LO:HI[:N]` split and checked as text: (NAME, LO, HI, N), LO ≤ HI, N ≥ 1. Shared by
+/// the octorotor's sweeps and a system's (`system_sweep`), which check NAME against their FMUs.
+pub fn parse_range(spec: &str) -> Result<(&str, f64, f64, Option<usize>)> {
     let Some((name, range)) = spec.split_once('=') else {
         bail!("--param `{spec}`: expected NAME=LO:HI:N (grid) or NAME=LO:HI (Monte Carlo)");
     };
@@ -102,6 +103,12 @@ pub fn parse(spec: &str, fmus: &ClosedLoopFmus) -> Result<Param> {
     if lo > hi {
         bail!("--param `{spec}`: LO {lo} is above HI {hi}");
     }
+    Ok((name, lo, hi, n))
+}
+
+/// Parses `NAME=LO:HI[:N]` and checks NAME and the range against the FMUs.
+pub fn parse(spec: &str, fmus: &ClosedLoopFmus) -> Result<Param> {
+    let (name, lo, hi, n) = parse_range(spec)?;
     let target = resolve(name, fmus)?;
     check_range(name, &target, lo, hi, fmus)?;
     Ok(Param {

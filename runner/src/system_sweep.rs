@@ -53,32 +53,7 @@ const RESERVED: [&str; 2] = ["controller", "noise_seed"];
 /// Parses `NAME=LO:HI[:N]` and checks NAME and the range against the FMUs' descriptions.
 pub fn parse_param(spec: &str, fmus: &SystemFmus) -> Result<SystemParam> {
     let what = format!("--param `{spec}`");
-    let Some((name, range)) = spec.split_once('=') else {
-        bail!("{what}: expected NAME=LO:HI:N (grid) or NAME=LO:HI (Monte Carlo)");
-    };
-    let name = name.trim();
-    let number = |text: &str, part: &str| -> Result<f64> {
-        match text.trim().parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => bail!("{what}: {part} `{text}` is not a finite number"),
-        }
-    };
-    let (lo, hi, n) = match range.split(':').collect::<Vec<_>>().as_slice() {
-        [lo, hi] => (number(lo, "LO")?, number(hi, "HI")?, None),
-        [lo, hi, n] => {
-            let count: usize = n
-                .trim()
-                .parse()
-                .ok()
-                .filter(|&c| c >= 1)
-                .ok_or_else(|| anyhow!("{what}: N `{n}` is not a whole number ≥ 1"))?;
-            (number(lo, "LO")?, number(hi, "HI")?, Some(count))
-        }
-        _ => bail!("{what}: expected NAME=LO:HI:N (grid) or NAME=LO:HI (Monte Carlo)"),
-    };
-    if lo > hi {
-        bail!("{what}: LO {lo} is above HI {hi}");
-    }
+    let (name, lo, hi, n) = crate::params::parse_range(spec)?;
     let (side, variable, info) = fmus.resolve_name(name, &what)?;
     if RESERVED.contains(&variable.as_str()) {
         bail!(
